@@ -1,0 +1,148 @@
+//! Linear light → sRGB 8-bit: the one place where woven's f32 image becomes bytes.
+//!
+//! The quantisation is defined so that it can be reproduced exactly by any other implementation:
+//!
+//! * the transfer function is the sRGB one (IEC 61966-2-1): `12.92·c` below `0.0031308`,
+//!   `1.055·c^(1/2.4) − 0.055` above;
+//! * the 8-bit code of a linear value `c` is the number of thresholds `T_k ≤ c`, `k = 1..=255`,
+//!   where `T_k` is the linear value whose sRGB encoding is exactly `(k − ½)/255`, computed in f64
+//!   and rounded once to f32. This is "encode, scale by 255, round half up", evaluated in linear
+//!   space so that no `pow` runs per pixel;
+//! * values below `T_1` (including negatives, NaN and −∞) give 0, values at or above `T_255`
+//!   (including +∞) give 255.
+//!
+//! The table lookup is a branch-free binary search over the 256 thresholds. Debug views, whose
+//! values are already display values, use [`encode_direct`] instead.
+
+use std::sync::OnceLock;
+
+/// sRGB decoding (sRGB-encoded value in [0, 1] → linear), in f64.
+fn srgb_to_linear_f64(s: f64) -> f64 {
+    if s <= 0.04045 {
+        s / 12.92
+    } else {
+        libm::pow((s + 0.055) / 1.055, 2.4)
+    }
+}
+
+/// sRGB encoding (linear → encoded), in f64; used by tests and by code that reasons about
+/// displayed values.
+pub fn linear_to_srgb_f64(c: f64) -> f64 {
+    if c <= 0.0031308 {
+        12.92 * c
+    } else {
+        1.055 * libm::pow(c, 1.0 / 2.4) - 0.055
+    }
+}
+
+/// `table[0] = −∞`, `table[k] = T_k` for k = 1..=255: searching it for the last entry `≤ c`
+/// gives the code directly.
+fn thresholds() -> &'static [f32; 256] {
+    static TABLE: OnceLock<[f32; 256]> = OnceLock::new();
+    TABLE.get_or_init(|| {
+        let mut t = [f32::NEG_INFINITY; 256];
+        for (k, slot) in t.iter_mut().enumerate().skip(1) {
+            *slot = srgb_to_linear_f64((k as f64 - 0.5) / 255.0) as f32;
+        }
+        t
+    })
+}
+
+/// The 8-bit sRGB code of one linear channel value (see the module docs for the exact rule).
+#[inline]
+pub fn encode_channel(c: f32) -> u8 {
+    encode_with(thresholds(), c)
+}
+
+#[inline]
+fn encode_with(t: &[f32; 256], c: f32) -> u8 {
+    // Binary search for the largest k with t[k] <= c; t[0] = -inf so k >= 0 always holds
+    // except for NaN, whose comparisons are all false and which therefore stays at 0.
+    let mut k = 0usize;
+    let mut step = 128usize;
+    while step > 0 {
+        let probe = k + step;
+        k = if t[probe] <= c { probe } else { k };
+        step >>= 1;
+    }
+    k as u8
+}
+
+/// Encodes a linear RGB triple.
+#[inline]
+pub fn encode_rgb(rgb: [f32; 3]) -> [u8; 3] {
+    let t = thresholds();
+    [encode_with(t, rgb[0]), encode_with(t, rgb[1]), encode_with(t, rgb[2])]
+}
+
+/// The 8-bit code of a value that is already display-referred (debug views):
+/// `floor(clamp(v, 0, 1) · 255 + ½)`, with NaN giving 0.
+#[inline]
+pub fn encode_direct(v: f32) -> u8 {
+    // NaN survives the clamp, and Rust's float → int cast turns it into 0.
+    (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
+}
+
+/// The linear value that a code displays (the centre of its bucket, not a threshold).
+pub fn decode_channel(code: u8) -> f32 {
+    srgb_to_linear_f64(code as f64 / 255.0) as f32
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn matches_encode_then_round_half_up() {
+        // Away from the thresholds themselves (where f32 rounding of T_k decides), the table
+        // must agree with the textbook formula evaluated in f64.
+        for i in 0..=100_000 {
+            let c = i as f64 / 100_000.0;
+            let exact = linear_to_srgb_f64(c) * 255.0;
+            let frac = exact - exact.floor();
+            if (frac - 0.5).abs() < 1e-4 {
+                continue;
+            }
+            let want = (exact + 0.5).floor().clamp(0.0, 255.0) as u8;
+            assert_eq!(encode_channel(c as f32), want, "c = {c}");
+        }
+    }
+
+    #[test]
+    fn extremes_and_non_finite() {
+        assert_eq!(encode_channel(0.0), 0);
+        assert_eq!(encode_channel(-1.0), 0);
+        assert_eq!(encode_channel(f32::NAN), 0);
+        assert_eq!(encode_channel(f32::NEG_INFINITY), 0);
+        assert_eq!(encode_channel(1.0), 255);
+        assert_eq!(encode_channel(7.5), 255);
+        assert_eq!(encode_channel(f32::INFINITY), 255);
+    }
+
+    #[test]
+    fn decode_is_a_right_inverse() {
+        for code in 0..=255u8 {
+            assert_eq!(encode_channel(decode_channel(code)), code);
+        }
+    }
+
+    #[test]
+    fn direct_rounds_half_up_and_clamps() {
+        assert_eq!(encode_direct(0.5), 128);
+        assert_eq!(encode_direct(127.0 / 255.0), 127);
+        assert_eq!(encode_direct(-3.0), 0);
+        assert_eq!(encode_direct(f32::NAN), 0);
+        assert_eq!(encode_direct(2.0), 255);
+    }
+
+    #[test]
+    fn monotone() {
+        let mut last = 0u8;
+        for i in 0..=20_000 {
+            let c = encode_channel(i as f32 / 20_000.0);
+            assert!(c >= last);
+            last = c;
+        }
+        assert_eq!(last, 255);
+    }
+}

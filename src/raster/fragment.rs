@@ -1,0 +1,181 @@
+//! What happens to one 2×2 quad once its coverage is known: depth test, perspective-correct
+//! interpolation, shading and the write. The tiled rasterizer and the naive oracle both call
+//! [`shade_quad`], so they can only differ in *which* quads they visit, never in what a quad
+//! computes.
+//!
+//! Lanes are numbered `0 = (x, y)`, `1 = (x+1, y)`, `2 = (x, y+1)`, `3 = (x+1, y+1)`. All four
+//! lanes are interpolated even when only some are covered ("helper" lanes, as on a GPU), so
+//! that a shader can take the screen-space derivative of any varying.
+
+use super::setup::Triangle;
+use super::{Blend, MAX_VARYINGS, Shader};
+use glam::{Vec2, Vec3, Vec4};
+
+/// The interpolated varyings of the four lanes of a quad.
+pub struct Quad {
+    pub vary: [[f32; MAX_VARYINGS]; 4],
+}
+
+/// One covered pixel as its shader sees it.
+pub struct Fragment<'a> {
+    quad: &'a Quad,
+    lane: usize,
+    /// Pixel coordinates.
+    pub x: i32,
+    pub y: i32,
+    /// Screen-space depth `z/w` in [0, 1].
+    pub depth: f32,
+    /// Whether the triangle faces the viewer; a two-sided shader flips its normal when not.
+    pub front: bool,
+}
+
+impl Fragment<'_> {
+    /// Varying `k` at this pixel.
+    #[inline(always)]
+    pub fn get(&self, k: usize) -> f32 {
+        self.quad.vary[self.lane][k]
+    }
+    #[inline(always)]
+    pub fn vec2(&self, k: usize) -> Vec2 {
+        Vec2::new(self.get(k), self.get(k + 1))
+    }
+    #[inline(always)]
+    pub fn vec3(&self, k: usize) -> Vec3 {
+        Vec3::new(self.get(k), self.get(k + 1), self.get(k + 2))
+    }
+    #[inline(always)]
+    pub fn vec4(&self, k: usize) -> Vec4 {
+        Vec4::new(self.get(k), self.get(k + 1), self.get(k + 2), self.get(k + 3))
+    }
+    /// `∂/∂x` of varying `k`: the difference across this pixel's quad row (coarse, like a
+    /// GPU's `dFdx`).
+    #[inline(always)]
+    pub fn ddx(&self, k: usize) -> f32 {
+        let row = self.lane & 2;
+        self.quad.vary[row + 1][k] - self.quad.vary[row][k]
+    }
+    /// `∂/∂y` of varying `k`: the difference down this pixel's quad column.
+    #[inline(always)]
+    pub fn ddy(&self, k: usize) -> f32 {
+        let col = self.lane & 1;
+        self.quad.vary[col + 2][k] - self.quad.vary[col][k]
+    }
+}
+
+/// The pixels a quad may write: a window of the frame, row-major with `stride`, whose top-left
+/// pixel is `(x0, y0)`. A tile is one window; the naive oracle's whole frame is another.
+pub struct Target<'a> {
+    pub color: &'a mut [Vec3],
+    pub depth: &'a mut [f32],
+    pub x0: i32,
+    pub y0: i32,
+    pub stride: usize,
+}
+
+impl Target<'_> {
+    #[inline(always)]
+    fn index(&self, x: i32, y: i32) -> usize {
+        (y - self.y0) as usize * self.stride + (x - self.x0) as usize
+    }
+}
+
+/// Lane offsets within a quad.
+pub const LANE_DX: [i32; 4] = [0, 1, 0, 1];
+pub const LANE_DY: [i32; 4] = [0, 0, 1, 1];
+
+/// The coverage mask of a quad (bit `l` = lane `l`) from its edge values, with the fill rule.
+#[inline(always)]
+pub fn coverage(tri: &Triangle, e: &[[i64; 4]; 3]) -> u32 {
+    let mut mask = 0;
+    for l in 0..4 {
+        // Inside ⇔ every biased edge value is ≥ 0 ⇔ their bitwise OR has no sign bit.
+        let any_out = (e[0][l] + tri.edges[0].bias) | (e[1][l] + tri.edges[1].bias) | (e[2][l] + tri.edges[2].bias);
+        mask |= ((any_out >= 0) as u32) << l;
+    }
+    mask
+}
+
+/// Depth-tests, interpolates, shades and writes the covered lanes (`mask`) of the quad whose
+/// top-left pixel is `(qx, qy)`; `e[i][l]` is edge `i` at lane `l`. Returns how many lanes
+/// were shaded.
+#[inline(always)]
+#[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(z < d)` is meant: NaN fails the depth test
+pub fn shade_quad<S: Shader>(
+    shader: &S,
+    tri: &Triangle,
+    qx: i32,
+    qy: i32,
+    e: &[[i64; 4]; 3],
+    mut mask: u32,
+    target: &mut Target<'_>,
+) -> u64 {
+    // Screen-space barycentrics and depth (z/w is affine in screen space).
+    let mut bary = [[0.0f32; 3]; 4];
+    let mut z = [0.0f32; 4];
+    for l in 0..4 {
+        let b = [
+            e[0][l] as f32 * tri.inv_area,
+            e[1][l] as f32 * tri.inv_area,
+            e[2][l] as f32 * tri.inv_area,
+        ];
+        z[l] = b[0] * tri.z[0] + b[1] * tri.z[1] + b[2] * tri.z[2];
+        bary[l] = b;
+    }
+    if S::DEPTH_TEST {
+        for l in 0..4 {
+            if mask & (1 << l) != 0 {
+                let i = target.index(qx + LANE_DX[l], qy + LANE_DY[l]);
+                // `!(z < d)` also rejects NaN.
+                if !(z[l] < target.depth[i]) {
+                    mask &= !(1 << l);
+                }
+            }
+        }
+        if mask == 0 {
+            return 0;
+        }
+    }
+    // Perspective-correct varyings: interpolate attr/w and 1/w, divide.
+    let mut quad = Quad {
+        vary: [[0.0; MAX_VARYINGS]; 4],
+    };
+    if S::VARYINGS > 0 {
+        for l in 0..4 {
+            let p = [
+                bary[l][0] * tri.inv_w[0],
+                bary[l][1] * tri.inv_w[1],
+                bary[l][2] * tri.inv_w[2],
+            ];
+            let r = 1.0 / (p[0] + p[1] + p[2]);
+            for k in 0..S::VARYINGS {
+                quad.vary[l][k] = (p[0] * tri.vary[0][k] + p[1] * tri.vary[1][k] + p[2] * tri.vary[2][k]) * r;
+            }
+        }
+    }
+    let mut shaded = 0;
+    for l in 0..4 {
+        if mask & (1 << l) == 0 {
+            continue;
+        }
+        let (x, y) = (qx + LANE_DX[l], qy + LANE_DY[l]);
+        let frag = Fragment {
+            quad: &quad,
+            lane: l,
+            x,
+            y,
+            depth: z[l],
+            front: tri.front,
+        };
+        let c = shader.fragment(&frag);
+        let i = target.index(x, y);
+        match S::BLEND {
+            Blend::Replace => target.color[i] = c,
+            Blend::Add => target.color[i] += c,
+        }
+        if S::DEPTH_TEST {
+            target.depth[i] = z[l];
+        }
+        shaded += 1;
+    }
+    shaded
+}

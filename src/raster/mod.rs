@@ -1,0 +1,176 @@
+//! A sort-middle, tile-based triangle rasterizer that is exact before it is fast.
+//!
+//! ```text
+//! vertices → vertex stage (Shader::vertex)      vertex.rs
+//!          → homogeneous clipping               clip.rs
+//!          → fixed-point triangle setup         setup.rs
+//!          → binning into tiles                 bin.rs
+//!          → tiles in parallel, 2×2 quads       tile.rs   (naive.rs: the oracle, one bbox loop)
+//!          → depth test, interpolation, shade   fragment.rs
+//!          → resolve to 8-bit                   target.rs
+//! ```
+//!
+//! The rasterizer knows vertices, varyings and pixels. It knows nothing about meshes, lights or
+//! fabric: a [`Shader`] brings all of that, and the shading mode is a type parameter, so every
+//! mode gets its own monomorphised inner loop.
+//!
+//! Promises (see `shared/spec/rasterizer.md`): the same bits for any thread count and tile size
+//! (each pixel is written by one task, triangles reach it in submission order); watertight edges
+//! (integer edge functions with the top-left rule); and the naive oracle in [`naive`] gives the
+//! same image bit for bit.
+
+// Lane loops index several parallel per-lane arrays at once; an index reads clearer there.
+#![allow(clippy::needless_range_loop)]
+
+pub mod bin;
+pub mod clip;
+pub mod fragment;
+pub mod naive;
+pub mod setup;
+pub mod target;
+pub mod tile;
+pub mod vertex;
+
+pub use fragment::Fragment;
+pub use vertex::ClipVertex;
+
+use glam::Vec3;
+
+/// Most per-vertex outputs a shader may interpolate. Fixed so that vertices, quads and clipped
+/// polygons live on the stack; each shader declares how many it uses in [`Shader::VARYINGS`].
+pub const MAX_VARYINGS: usize = 16;
+
+/// Sub-pixel precision of the snapped vertex positions (1/256 pixel).
+pub const SUBPIXEL_BITS: u32 = 8;
+
+/// How a fragment's colour combines with the pixel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Blend {
+    /// The fragment replaces the pixel.
+    Replace,
+    /// The fragment is added to the pixel (the `overdraw` view counts fragments this way).
+    Add,
+}
+
+/// How the resolved linear value becomes 8 bits (see [`crate::color`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Encoding {
+    /// Linear light, sRGB-encoded: what lit images use.
+    Srgb,
+    /// The value is already a display value (debug views): clamp, scale by 255, round half up.
+    Direct,
+}
+
+/// A shading mode: what a vertex outputs and how a fragment turns interpolated varyings into
+/// colour. Implementations are plain structs holding their uniforms.
+pub trait Shader: Sync {
+    /// The vertex type this shader reads.
+    type Vertex: Sync;
+    /// How many of the [`MAX_VARYINGS`] slots the vertex stage fills and the rasterizer
+    /// interpolates (perspective-correct).
+    const VARYINGS: usize;
+    /// Whether fragments are depth-tested (LESS) and write depth.
+    const DEPTH_TEST: bool = true;
+    const BLEND: Blend = Blend::Replace;
+    const ENCODING: Encoding = Encoding::Srgb;
+
+    /// Clip-space position and varyings of one vertex.
+    fn vertex(&self, v: &Self::Vertex) -> ClipVertex;
+    /// Colour of one covered pixel. Called only for pixels that pass the depth test.
+    fn fragment(&self, f: &Fragment<'_>) -> Vec3;
+    /// The colour buffer's initial value.
+    fn clear_color(&self) -> Vec3;
+    /// Maps the accumulated colour to the value that is encoded (default: unchanged).
+    #[inline]
+    fn resolve(&self, c: Vec3) -> Vec3 {
+        c
+    }
+}
+
+/// Which faces are dropped before rasterization. Cloth is two-sided, so the default keeps both.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Cull {
+    #[default]
+    None,
+    Back,
+    Front,
+}
+
+/// The frame being drawn: its size, its tiles and its face culling.
+#[derive(Clone, Copy, Debug)]
+pub struct RasterConfig {
+    pub width: u32,
+    pub height: u32,
+    /// Tile side in pixels (even, so that 2×2 quads never straddle two tiles).
+    pub tile: u32,
+    pub cull: Cull,
+}
+
+/// Largest accepted image side.
+pub const MAX_SIDE: u32 = 16384;
+/// Accepted tile sides.
+pub const TILE_RANGE: std::ops::RangeInclusive<u32> = 8..=4096;
+
+impl RasterConfig {
+    /// Checks the invariants the rasterizer relies on; the message names the offending value.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.width == 0 || self.height == 0 || self.width > MAX_SIDE || self.height > MAX_SIDE {
+            return Err(format!(
+                "resolution {}x{} is out of range (each side 1..={MAX_SIDE})",
+                self.width, self.height
+            ));
+        }
+        if !TILE_RANGE.contains(&self.tile) || self.tile % 2 != 0 {
+            return Err(format!(
+                "tile size {} is out of range (an even number in {}..={})",
+                self.tile,
+                TILE_RANGE.start(),
+                TILE_RANGE.end()
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Counters of one frame. Integer sums over tiles, so they are the same for any thread count.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Triangles submitted.
+    pub triangles_in: u64,
+    /// Triangles that crossed a clip plane and were cut.
+    pub triangles_clipped: u64,
+    /// Triangles set up for rasterization (after clipping, culling, dropping zero-area and
+    /// off-screen ones); a clipped triangle may yield several.
+    pub triangles_drawn: u64,
+    /// Fragment shader invocations (covered pixels that passed the depth test).
+    pub pixels_shaded: u64,
+}
+
+impl std::ops::AddAssign for Stats {
+    fn add_assign(&mut self, o: Stats) {
+        self.triangles_in += o.triangles_in;
+        self.triangles_clipped += o.triangles_clipped;
+        self.triangles_drawn += o.triangles_drawn;
+        self.pixels_shaded += o.pixels_shaded;
+    }
+}
+
+/// Draws `triangles` (indices into `vertices`) with the tiled pipeline, in the current rayon
+/// thread pool. The caller picks the pool (`ThreadPool::install`) and so the thread count; the
+/// result does not depend on it.
+///
+/// Indices must be in range (meshes are validated when they are built).
+pub fn draw<S: Shader>(
+    shader: &S,
+    vertices: &[S::Vertex],
+    triangles: &[[u32; 3]],
+    cfg: &RasterConfig,
+) -> (image::RgbImage, Stats) {
+    let clip = vertex::run(shader, vertices);
+    let (tris, mut stats) = setup::run::<S>(&clip, triangles, cfg);
+    let bins = bin::bin(&tris, cfg);
+    let (img, shaded) = tile::render(shader, &tris, &bins, cfg);
+    stats.pixels_shaded = shaded;
+    (img, stats)
+}

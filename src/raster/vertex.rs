@@ -1,0 +1,32 @@
+//! The vertex stage: every vertex through [`Shader::vertex`] once (the whole mesh is the vertex
+//! cache). Each output depends on its vertex alone, so running it in parallel cannot change a bit.
+
+use super::{MAX_VARYINGS, Shader};
+use glam::Vec4;
+use rayon::prelude::*;
+
+/// A vertex in homogeneous clip space with its varyings. Depth convention: visible points have
+/// `0 ≤ z ≤ w` (a right-handed projection onto [0, 1]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ClipVertex {
+    pub pos: Vec4,
+    pub vary: [f32; MAX_VARYINGS],
+}
+
+impl ClipVertex {
+    pub fn new(pos: Vec4) -> Self {
+        ClipVertex {
+            pos,
+            vary: [0.0; MAX_VARYINGS],
+        }
+    }
+}
+
+/// Runs the vertex shader over all vertices.
+pub fn run<S: Shader>(shader: &S, vertices: &[S::Vertex]) -> Vec<ClipVertex> {
+    vertices
+        .par_iter()
+        .with_min_len(1024)
+        .map(|v| shader.vertex(v))
+        .collect()
+}

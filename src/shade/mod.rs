@@ -1,0 +1,166 @@
+//! The shading modes, each a [`Shader`](crate::raster::Shader): the four columns of the paper's
+//! Table 1 (`gouraud`, `phong`; `aniso` and `fabric` come with the fabric model) and the debug
+//! views that show what the pipeline hands a shader.
+
+pub mod blinn_phong;
+pub mod debug;
+
+use crate::mesh::Vertex;
+use crate::raster::ClipVertex;
+use crate::scene::{Light, Scene};
+use glam::{Mat4, Vec3};
+use serde::{Deserialize, Serialize};
+
+/// What `--mode` and the scene's `mode` select.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Mode {
+    /// Blinn–Phong at the vertices, colour interpolated (Table 1: "Gouraud shading").
+    Gouraud,
+    /// Blinn–Phong per pixel from the interpolated normal (Table 1: "Per-pixel lighting").
+    Phong,
+    /// Alternating anisotropy, eqs. 1–2 (Table 1: "Alternating anisotropy"). Not yet built.
+    Aniso,
+    /// The full method: deformed MDF, AO, thread noise (Table 1: "Proposed method"). Not yet built.
+    Fabric,
+    /// Debug: the shading normal (after the two-sided flip) as `N · ½ + ½`.
+    Normals,
+    /// Debug: a checker over the texture coordinates.
+    Uv,
+    /// Debug: the MikkTSpace tangent as `T · ½ + ½`.
+    Tangents,
+    /// Debug: eye-space depth, logarithmic between near (white) and far (black).
+    Depth,
+    /// Debug: front faces blue, back faces red.
+    Facing,
+    /// Debug: how many fragments each pixel received (no depth test).
+    Overdraw,
+}
+
+impl Mode {
+    pub const ALL: [Mode; 10] = [
+        Mode::Gouraud,
+        Mode::Phong,
+        Mode::Aniso,
+        Mode::Fabric,
+        Mode::Normals,
+        Mode::Uv,
+        Mode::Tangents,
+        Mode::Depth,
+        Mode::Facing,
+        Mode::Overdraw,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Gouraud => "gouraud",
+            Mode::Phong => "phong",
+            Mode::Aniso => "aniso",
+            Mode::Fabric => "fabric",
+            Mode::Normals => "normals",
+            Mode::Uv => "uv",
+            Mode::Tangents => "tangents",
+            Mode::Depth => "depth",
+            Mode::Facing => "facing",
+            Mode::Overdraw => "overdraw",
+        }
+    }
+
+    /// Whether the mode reads texture coordinates (and so refuses a mesh without them).
+    pub fn needs_uv(self) -> bool {
+        matches!(self, Mode::Uv | Mode::Tangents | Mode::Aniso | Mode::Fabric)
+    }
+}
+
+impl std::fmt::Display for Mode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A light reduced to what a shader loop needs.
+#[derive(Clone, Copy, Debug)]
+pub struct LightU {
+    /// Unit direction towards a directional light, or a point light's position.
+    pub v: Vec3,
+    /// Colour × intensity.
+    pub radiance: Vec3,
+    pub point: bool,
+}
+
+/// The uniforms shared by every mode: transform, eye and lights.
+#[derive(Clone, Debug)]
+pub struct Uniforms {
+    pub view_proj: Mat4,
+    pub eye: Vec3,
+    pub near: f32,
+    pub far: f32,
+    pub ambient: Vec3,
+    pub background: Vec3,
+    pub lights: Vec<LightU>,
+}
+
+impl Uniforms {
+    pub fn new(scene: &Scene) -> Self {
+        let cam = scene.camera();
+        let lights = scene
+            .lights
+            .iter()
+            .map(|l| match *l {
+                Light::Directional {
+                    direction,
+                    color,
+                    intensity,
+                } => LightU {
+                    v: -Vec3::from(direction).normalize(),
+                    radiance: Vec3::from(color) * intensity,
+                    point: false,
+                },
+                Light::Point {
+                    position,
+                    color,
+                    intensity,
+                } => LightU {
+                    v: position.into(),
+                    radiance: Vec3::from(color) * intensity,
+                    point: true,
+                },
+            })
+            .collect();
+        Uniforms {
+            view_proj: cam.view_projection(scene.width as f32 / scene.height as f32),
+            eye: cam.eye,
+            near: cam.near,
+            far: cam.far,
+            ambient: scene.ambient.into(),
+            background: scene.background.into(),
+            lights,
+        }
+    }
+
+    /// The vertex in clip space, no varyings yet.
+    #[inline]
+    pub fn clip(&self, v: &Vertex) -> ClipVertex {
+        ClipVertex::new(self.view_proj * v.position.extend(1.0))
+    }
+
+    /// Unit direction towards light `l` from `p`, and the irradiance it delivers there (on a
+    /// surface facing it).
+    #[inline]
+    pub fn incident(&self, l: &LightU, p: Vec3) -> (Vec3, Vec3) {
+        if l.point {
+            let d = l.v - p;
+            let r2 = d.dot(d).max(1e-12);
+            (d / r2.sqrt(), l.radiance / r2)
+        } else {
+            (l.v, l.radiance)
+        }
+    }
+}
+
+/// The normal a two-sided surface is shaded with: flipped to the side being seen.
+#[inline]
+pub fn facing_normal(n: Vec3, front: bool) -> Vec3 {
+    let n = n.normalize_or_zero();
+    if front { n } else { -n }
+}
