@@ -15,10 +15,10 @@
 //! cull = "none"                 # none (two-sided cloth), back, front
 //!
 //! [camera]
-//! eye = [1.6, 0.6, 3.4]
-//! target = [0.0, -0.05, 0.0]
+//! eye = [1.35, 0.35, 3.1]
+//! target = [0.05, 0.0, 0.0]
 //! up = [0.0, 1.0, 0.0]
-//! fov_y = 38.0                  # degrees
+//! fov_y = 40.0                  # degrees
 //! near = 0.1
 //! far = 50.0
 //!
@@ -26,15 +26,15 @@
 //! kind = "directional"          # travels along `direction`
 //! direction = [-0.5, -0.6, -0.6]
 //! color = [1.0, 0.96, 0.9]
-//! intensity = 2.5
+//! intensity = 1.7
 //!
 //! [[lights]]
 //! kind = "point"                # falls off as intensity / distance²
 //! position = [-2.0, 1.0, 2.0]
-//! intensity = 6.0
+//! intensity = 3.5
 //!
 //! [material]                    # Blinn–Phong, read by gouraud and phong
-//! albedo = [0.42, 0.06, 0.07]
+//! albedo = [0.30, 0.035, 0.04]
 //! specular = [0.3, 0.3, 0.3]
 //! shininess = 28.0
 //! ```
@@ -120,7 +120,7 @@ pub struct Material {
 impl Default for Material {
     fn default() -> Self {
         Material {
-            albedo: [0.42, 0.06, 0.07],
+            albedo: [0.30, 0.035, 0.04],
             specular: [0.3, 0.3, 0.3],
             shininess: 28.0,
         }
@@ -130,10 +130,10 @@ impl Default for Material {
 impl Default for CameraDesc {
     fn default() -> Self {
         CameraDesc {
-            eye: [1.6, 0.6, 3.4],
-            target: [0.0, -0.05, 0.0],
+            eye: [1.35, 0.35, 3.1],
+            target: [0.05, 0.0, 0.0],
             up: [0.0, 1.0, 0.0],
-            fov_y: 38.0,
+            fov_y: 40.0,
             near: 0.1,
             far: 50.0,
         }
@@ -156,12 +156,12 @@ impl Default for Scene {
                 Light::Directional {
                     direction: [-0.5, -0.6, -0.6],
                     color: [1.0, 0.96, 0.9],
-                    intensity: 2.5,
+                    intensity: 1.7,
                 },
                 Light::Point {
                     position: [-2.0, 1.0, 2.0],
                     color: [0.7, 0.8, 1.0],
-                    intensity: 6.0,
+                    intensity: 3.5,
                 },
             ],
             material: Material::default(),

@@ -98,8 +98,9 @@ impl Shader for Tangents {
     }
 }
 
-/// Eye-space depth `d` (clip `w`), shown as `1 − ln(d/near) / ln(far/near)`: white at the near
-/// plane, black at the far plane, with equal steps for equal depth ratios.
+/// Eye-space depth `d` (clip `w`), shown as `1 − t` with `t = ln(d/near) / ln(far/near)`: white at
+/// the near plane, black at the far plane, equal steps for equal depth ratios, and a dark contour
+/// every 1/64 of `t` so that shape reads even where the grey barely changes.
 pub struct Depth {
     pub u: Uniforms,
 }
@@ -115,8 +116,10 @@ impl Shader for Depth {
         out
     }
     fn fragment(&self, f: &Fragment<'_>) -> Vec3 {
-        let t = math::ln(f.get(0) / self.u.near) / math::ln(self.u.far / self.u.near);
-        Vec3::splat(1.0 - t.clamp(0.0, 1.0))
+        let t = (math::ln(f.get(0) / self.u.near) / math::ln(self.u.far / self.u.near)).clamp(0.0, 1.0);
+        let band = t * 64.0 - (t * 64.0).floor();
+        let contour = if band < 0.12 { 0.6 } else { 1.0 };
+        Vec3::splat((1.0 - t) * contour)
     }
     fn clear_color(&self) -> Vec3 {
         DEBUG_BACKGROUND
