@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use woven::golden::{self, Manifest, Outcome};
 use woven::mesh::Mesh;
-use woven::raster::MAX_SIDE;
+use woven::raster::{MAX_SIDE, TILE_RANGE};
 use woven::render::{RenderOptions, render};
 use woven::scene::Scene;
 use woven::shade::Mode;
@@ -157,6 +157,13 @@ fn cmd_render(a: RenderArgs) -> Result<ExitCode> {
     }
     if let Some(h) = side("--height", a.height)? {
         scene.height = h;
+    }
+    if !TILE_RANGE.contains(&a.tile) || a.tile % 2 != 0 {
+        let (lo, hi) = (TILE_RANGE.start(), TILE_RANGE.end());
+        return Err(Error::invalid(
+            "--tile",
+            format!("{} is not an even number in {lo}..={hi}", a.tile),
+        ));
     }
     scene.validate()?;
     if a.print_scene {

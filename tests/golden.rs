@@ -57,7 +57,11 @@ fn naive_oracle_matches_tiled_on_every_golden() {
             )
             .unwrap();
         let d = golden::compare(&tiled, &naive).unwrap();
-        assert_eq!(d.pixels, 0, "{}: naive and tiled differ in {} pixels (max {})", e.name, d.pixels, d.max);
+        assert_eq!(
+            d.pixels, 0,
+            "{}: naive and tiled differ in {} pixels (max {})",
+            e.name, d.pixels, d.max
+        );
     }
 }
 
@@ -69,7 +73,16 @@ fn same_bytes_for_every_thread_count_and_tile_size() {
         let mut reference: Option<Vec<u8>> = None;
         for threads in [1, 2, 7] {
             for tile in [16, 32, 64, 128] {
-                let img = e.render(&dir(), &RenderOptions { threads, tile, naive: false }).unwrap();
+                let img = e
+                    .render(
+                        &dir(),
+                        &RenderOptions {
+                            threads,
+                            tile,
+                            naive: false,
+                        },
+                    )
+                    .unwrap();
                 let bytes = woven::output::png_bytes(&img);
                 match &reference {
                     None => reference = Some(bytes),
@@ -88,7 +101,10 @@ fn a_changed_pixel_is_caught_and_shown() {
     let mut actual = expected.clone();
     let p = actual.get_pixel_mut(3, 4);
     p.0[1] = p.0[1].wrapping_add(5);
-    assert_eq!(golden::compare(&expected, &actual), Some(golden::Diff { pixels: 1, max: 5 }));
+    assert_eq!(
+        golden::compare(&expected, &actual),
+        Some(golden::Diff { pixels: 1, max: 5 })
+    );
     let d = golden::diff_image(&expected, &actual);
     assert_eq!(d.width(), 3 * expected.width());
     assert_eq!(d.get_pixel(2 * expected.width() + 3, 4).0, [0, 80, 0]);

@@ -73,7 +73,10 @@ fn cfg(w: u32, h: u32, tile: u32) -> RasterConfig {
 
 /// Coverage counts from the tiled rasterizer, checked against the naive one.
 fn counts(verts: &[Px], tris: &[[u32; 3]], w: u32, h: u32, tile: u32) -> Vec<u8> {
-    let s = Count { w: w as f32, h: h as f32 };
+    let s = Count {
+        w: w as f32,
+        h: h as f32,
+    };
     let (img, _) = raster::draw(&s, verts, tris, &cfg(w, h, tile));
     let (naive, _) = raster::naive::draw(&s, verts, tris, &cfg(w, h, tile));
     assert_eq!(img, naive, "tiled and naive coverage differ");
@@ -190,15 +193,50 @@ proptest! {
 
 #[test]
 fn shared_horizontal_edge_through_pixel_centres_belongs_to_the_lower_triangle() {
-    // Edge y = 8.5 passes exactly through the centres of row 8.
-    let mut v = vec![px(2.0, 2.0), px(14.0, 2.0), px(14.0, 8.5), px(2.0, 8.5), px(2.0, 14.0), px(14.0, 14.0)];
-    for (i, p) in v.iter_mut().enumerate() {
-        p.id = if i < 2 { 1.0 } else if i < 4 { 1.0 } else { 2.0 };
-    }
-    // Upper quad (rows up to the edge) id 1; lower quad id 2 — its vertices 2 and 3 are shared,
-    // so give the lower triangles their own copies with id 2.
-    v.push(Px { id: 2.0, ..v[2] });
-    v.push(Px { id: 2.0, ..v[3] });
+    // Edge y = 8.5 passes exactly through the centres of row 8. The upper quad has id 1, the
+    // lower id 2 (with its own copies of the two shared vertices, so the ids do not blend).
+    let v = [
+        Px {
+            x: 2.0,
+            y: 2.0,
+            id: 1.0,
+        },
+        Px {
+            x: 14.0,
+            y: 2.0,
+            id: 1.0,
+        },
+        Px {
+            x: 14.0,
+            y: 8.5,
+            id: 1.0,
+        },
+        Px {
+            x: 2.0,
+            y: 8.5,
+            id: 1.0,
+        },
+        Px {
+            x: 2.0,
+            y: 14.0,
+            id: 2.0,
+        },
+        Px {
+            x: 14.0,
+            y: 14.0,
+            id: 2.0,
+        },
+        Px {
+            x: 14.0,
+            y: 8.5,
+            id: 2.0,
+        },
+        Px {
+            x: 2.0,
+            y: 8.5,
+            id: 2.0,
+        },
+    ];
     let tris = [[0, 3, 2], [0, 2, 1], [7, 4, 5], [7, 5, 6]];
     let c = counts(&v, &tris, 16, 16, 8);
     let s = Id(Count { w: 16.0, h: 16.0 });
@@ -215,14 +253,46 @@ fn shared_horizontal_edge_through_pixel_centres_belongs_to_the_lower_triangle() 
 fn shared_vertical_edge_through_pixel_centres_belongs_to_the_right_triangle() {
     // Edge x = 8.5 passes through the centres of column 8; it is the left edge of the right quad.
     let v = [
-        Px { x: 2.0, y: 2.0, id: 1.0 },
-        Px { x: 8.5, y: 2.0, id: 1.0 },
-        Px { x: 8.5, y: 14.0, id: 1.0 },
-        Px { x: 2.0, y: 14.0, id: 1.0 },
-        Px { x: 8.5, y: 2.0, id: 2.0 },
-        Px { x: 14.0, y: 2.0, id: 2.0 },
-        Px { x: 14.0, y: 14.0, id: 2.0 },
-        Px { x: 8.5, y: 14.0, id: 2.0 },
+        Px {
+            x: 2.0,
+            y: 2.0,
+            id: 1.0,
+        },
+        Px {
+            x: 8.5,
+            y: 2.0,
+            id: 1.0,
+        },
+        Px {
+            x: 8.5,
+            y: 14.0,
+            id: 1.0,
+        },
+        Px {
+            x: 2.0,
+            y: 14.0,
+            id: 1.0,
+        },
+        Px {
+            x: 8.5,
+            y: 2.0,
+            id: 2.0,
+        },
+        Px {
+            x: 14.0,
+            y: 2.0,
+            id: 2.0,
+        },
+        Px {
+            x: 14.0,
+            y: 14.0,
+            id: 2.0,
+        },
+        Px {
+            x: 8.5,
+            y: 14.0,
+            id: 2.0,
+        },
     ];
     let tris = [[0, 3, 2], [0, 2, 1], [4, 7, 6], [4, 6, 5]];
     let c = counts(&v, &tris, 16, 16, 8);
@@ -263,7 +333,11 @@ fn facing_and_culling() {
     // Counter-clockwise on screen with y down is clockwise in NDC: a back face.
     let cw_ndc = [px(2.0, 2.0), px(2.0, 12.0), px(12.0, 2.0)];
     let s = Count { w: 16.0, h: 16.0 };
-    let drawn = |cull, tri: [u32; 3]| raster::draw(&s, &cw_ndc, &[tri], &RasterConfig { cull, ..cfg(16, 16, 8) }).1.triangles_drawn;
+    let drawn = |cull, tri: [u32; 3]| {
+        raster::draw(&s, &cw_ndc, &[tri], &RasterConfig { cull, ..cfg(16, 16, 8) })
+            .1
+            .triangles_drawn
+    };
     // [0, 1, 2] goes down then right on screen: counter-clockwise in NDC (y up): front.
     assert_eq!(drawn(Cull::Back, [0, 1, 2]), 1);
     assert_eq!(drawn(Cull::Front, [0, 1, 2]), 0);

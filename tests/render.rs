@@ -29,7 +29,11 @@ fn triangles_through_the_near_plane_are_clipped_not_dropped() {
     let one = woven::color::encode_direct(woven::shade::debug::OVERDRAW_PALETTE[1].x);
     for y in 40..64 {
         for x in 0..96 {
-            assert_eq!(r.image.get_pixel(x, y).0[0], one, "pixel ({x}, {y}) not covered exactly once");
+            assert_eq!(
+                r.image.get_pixel(x, y).0[0],
+                one,
+                "pixel ({x}, {y}) not covered exactly once"
+            );
         }
     }
 }
@@ -112,21 +116,30 @@ fn back_faces_are_lit_with_the_flipped_normal() {
     let mesh = Mesh::load("builtin:cloth", Path::new(".")).unwrap();
     let mut s = scene(base);
     let lit = render(&s, &mesh, &RenderOptions::default()).unwrap().image;
-    assert!(lit.get_pixel(32, 24).0[0] > 60, "back face centre is {:?}", lit.get_pixel(32, 24).0);
+    assert!(
+        lit.get_pixel(32, 24).0[0] > 60,
+        "back face centre is {:?}",
+        lit.get_pixel(32, 24).0
+    );
     s.mode = Mode::Facing;
     let facing = render(&s, &mesh, &RenderOptions::default()).unwrap().image;
     let p = facing.get_pixel(32, 24).0;
     assert!(p[0] > p[2], "back face should be red, got {p:?}");
     s.cull = woven::raster::Cull::Back;
     let culled = render(&s, &mesh, &RenderOptions::default()).unwrap();
-    assert!(culled.stats.pixels_shaded * 10 < 64 * 48, "culling back faces leaves (almost) nothing");
+    assert!(
+        culled.stats.pixels_shaded * 10 < 64 * 48,
+        "culling back faces leaves (almost) nothing"
+    );
 }
 
 #[test]
 fn default_scene_renders_and_fills_a_good_part_of_the_frame() {
-    let mut s = Scene::default();
-    s.width = 320;
-    s.height = 180;
+    let s = Scene {
+        width: 320,
+        height: 180,
+        ..Default::default()
+    };
     let mesh = Mesh::load(&s.mesh, Path::new(".")).unwrap();
     let r = render(&s, &mesh, &RenderOptions::default()).unwrap();
     let frac = r.stats.pixels_shaded as f64 / (320.0 * 180.0);
@@ -141,10 +154,15 @@ fn modes_that_need_uvs_refuse_a_mesh_without_them() {
     std::fs::write(&obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
     let mesh = Mesh::load(obj.to_str().unwrap(), Path::new(".")).unwrap();
     assert!(!mesh.has_uv);
-    let mut s = Scene::default();
-    s.mode = Mode::Uv;
+    let mut s = Scene {
+        mode: Mode::Uv,
+        ..Default::default()
+    };
     let e = render(&s, &mesh, &RenderOptions::default()).err().unwrap().to_string();
-    assert!(e.contains("tri.obj") && e.contains("texture coordinates") && e.contains("uv"), "{e}");
+    assert!(
+        e.contains("tri.obj") && e.contains("texture coordinates") && e.contains("uv"),
+        "{e}"
+    );
     s.mode = Mode::Phong;
     assert!(render(&s, &mesh, &RenderOptions::default()).is_ok());
 }

@@ -1,0 +1,234 @@
+//! The `woven` binary on good and hostile input: every error is one line on stderr that names
+//! the input, the exit code is non-zero, nothing panics, and no file is left behind.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn woven(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_woven"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the woven binary runs")
+}
+
+fn listing(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// Runs a failing command in a folder holding `files`; checks the error and that the folder
+/// holds exactly the same files afterwards.
+fn fails(files: &[(&str, &[u8])], args: &[&str], must_mention: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, body) in files {
+        std::fs::write(dir.path().join(name), body).unwrap();
+    }
+    let before = listing(dir.path());
+    let out = woven(dir.path(), args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{args:?} succeeded");
+    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: not one line:\n{err}");
+    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    for m in must_mention {
+        assert!(err.contains(m), "{args:?}: `{err}` does not mention `{m}`");
+    }
+    assert_eq!(listing(dir.path()), before, "{args:?} left files behind");
+}
+
+#[test]
+fn resolution_out_of_range() {
+    fails(&[], &["render", "--width", "0"], &["--width", "0", "16384"]);
+    fails(&[], &["render", "--height", "16385"], &["--height", "16385"]);
+    fails(&[], &["render", "--set", "width=0"], &["width", "0"]);
+    fails(&[], &["render", "--width", "-4"], &["-4"]);
+}
+
+#[test]
+fn unknown_mode_and_bad_tile() {
+    fails(&[], &["render", "--mode", "plaid"], &["plaid", "phong"]);
+    fails(&[], &["render", "--tile", "7"], &["--tile", "7", "even"]);
+    fails(&[], &["render", "--set", "mode=plaid"], &["--set mode=plaid", "plaid"]);
+}
+
+#[test]
+fn malformed_scene_files() {
+    fails(
+        &[("bad.toml", b"width = 64\nheight = \"tall\"\n")],
+        &["render", "bad.toml"],
+        &["bad.toml", "line 2, column 10"],
+    );
+    fails(
+        &[("typo.toml", b"[camera]\nfovy = 30.0\n")],
+        &["render", "typo.toml"],
+        &["typo.toml", "line 2", "fovy"],
+    );
+    fails(
+        &[("syntax.toml", b"width = = 3\n")],
+        &["render", "syntax.toml"],
+        &["syntax.toml", "line 1"],
+    );
+    fails(
+        &[("range.toml", b"[camera]\nnear = -1.0\n")],
+        &["render", "range.toml"],
+        &["camera.near", "-1"],
+    );
+    fails(&[], &["render", "nowhere.toml"], &["nowhere.toml", "cannot read scene"]);
+}
+
+#[test]
+fn bad_set_overrides() {
+    fails(&[], &["render", "--set", "camera.fovy=30"], &["fovy", "fov_y"]);
+    fails(&[], &["render", "--set", "camera.fov_y=500"], &["camera.fov_y", "500"]);
+    fails(&[], &["render", "--set", "lights.9.intensity=1"], &["lights", "9"]);
+    fails(
+        &[],
+        &["render", "--set", "material.shininess=-1"],
+        &["material.shininess"],
+    );
+    fails(&[], &["render", "--set", "nokey"], &["KEY=VALUE"]);
+}
+
+#[test]
+fn bad_meshes() {
+    fails(
+        &[],
+        &["render", "--mesh", "missing.obj"],
+        &["missing.obj", "no such file"],
+    );
+    fails(
+        &[],
+        &["render", "--mesh", "builtin:teapot"],
+        &["builtin:teapot", "cloth"],
+    );
+    fails(
+        &[("nan.obj", b"v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n")],
+        &["render", "--mesh", "nan.obj"],
+        &["nan.obj", "line 2", "not finite"],
+    );
+    fails(
+        &[("inf.obj", b"v 0 0 0\nv 1 0 0\nv 0 inf 0\nf 1 2 3\n")],
+        &["render", "--mesh", "inf.obj"],
+        &["inf.obj", "line 3"],
+    );
+    fails(
+        &[("range.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n")],
+        &["render", "--mesh", "range.obj"],
+        &["range.obj", "out of bounds"],
+    );
+    fails(
+        &[("empty.obj", b"# nothing\nv 0 0 0\n")],
+        &["render", "--mesh", "empty.obj"],
+        &["empty.obj", "no faces"],
+    );
+    fails(
+        &[("two.obj", b"v 0 0 0\nv 1 0 0\nf 1 2\n")],
+        &["render", "--mesh", "two.obj"],
+        &["two.obj", "line 3", "at least 3"],
+    );
+    fails(
+        &[("bin.obj", b"\x89PNG\r\n\x1a\n\0\0\0\rIHDR")],
+        &["render", "--mesh", "bin.obj"],
+        &["bin.obj", "not an OBJ"],
+    );
+    fails(
+        &[("word.obj", b"v 0 zero 0\n")],
+        &["render", "--mesh", "word.obj"],
+        &["word.obj", "line 1", "zero"],
+    );
+    let no_uv: &[u8] = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    fails(
+        &[("flat.obj", no_uv)],
+        &["render", "--mesh", "flat.obj", "--mode", "uv"],
+        &["flat.obj", "texture coordinates", "uv"],
+    );
+}
+
+#[test]
+fn unwritable_outputs() {
+    fails(
+        &[],
+        &["render", "--width", "32", "--height", "32", "-o", "no/such/dir/x.png"],
+        &["cannot write", "no/such/dir/x.png"],
+    );
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("sub")).unwrap();
+    let out = woven(dir.path(), &["render", "--width", "32", "--height", "32", "-o", "sub"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("is a directory"));
+    assert_eq!(listing(dir.path()), vec!["sub".to_string()]);
+    assert!(listing(&dir.path().join("sub")).is_empty());
+}
+
+#[test]
+fn renders_and_reports() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = woven(
+        dir.path(),
+        &[
+            "render",
+            "--width",
+            "96",
+            "--height",
+            "54",
+            "-o",
+            "out.png",
+            "--threads",
+            "2",
+        ],
+    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let msg = String::from_utf8_lossy(&out.stdout);
+    for word in [
+        "phong",
+        "96x54",
+        "ms",
+        "triangles in",
+        "drawn",
+        "pixels shaded",
+        "out.png",
+    ] {
+        assert!(msg.contains(word), "`{msg}` lacks `{word}`");
+    }
+    assert_eq!(listing(dir.path()), vec!["out.png".to_string()]);
+    let img = image::open(dir.path().join("out.png")).unwrap();
+    assert_eq!((img.width(), img.height()), (96, 54));
+}
+
+#[test]
+fn thread_count_and_tile_size_do_not_change_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let runs: [&[&str]; 3] = [&["--threads", "1"], &["--threads", "2"], &["--tile", "16"]];
+    let mut files = Vec::new();
+    for (i, extra) in runs.iter().enumerate() {
+        let name = format!("r{i}.png");
+        let mut args = vec!["render", "--width", "320", "--height", "180", "-o", &name];
+        args.extend_from_slice(extra);
+        assert!(woven(dir.path(), &args).status.success());
+        files.push(std::fs::read(dir.path().join(&name)).unwrap());
+    }
+    assert!(files[0] == files[1] && files[1] == files[2]);
+}
+
+#[test]
+fn printed_scene_is_a_valid_scene_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = woven(dir.path(), &["render", "--print-scene", "--set", "camera.fov_y=33"]);
+    assert!(out.status.success());
+    std::fs::write(dir.path().join("s.toml"), &out.stdout).unwrap();
+    let again = woven(dir.path(), &["render", "s.toml", "--print-scene"]);
+    assert_eq!(again.stdout, out.stdout);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("fov_y = 33.0"));
+}
+
+#[test]
+fn help_shows_examples() {
+    let out = woven(Path::new("."), &["render", "--help"]);
+    assert!(out.status.success());
+    let h = String::from_utf8_lossy(&out.stdout);
+    assert!(h.contains("Examples:") && h.contains("--set") && h.contains("--mode"));
+}
