@@ -18,11 +18,16 @@ pub fn write_atomic(path: &Path, fill: impl FnOnce(&mut dyn Write) -> std::io::R
     if !dir.is_dir() {
         return Err(Error::output(path, format!("folder {} does not exist", dir.display())));
     }
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".woven-")
-        .suffix(".tmp")
-        .tempfile_in(dir)
-        .map_err(|e| Error::output(path, e))?;
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".woven-").suffix(".tmp");
+    // A temporary file is private (0600) by default; the renamed output should be an ordinary
+    // file, 0666 less the user's umask, like any file a program creates.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    let mut tmp = builder.tempfile_in(dir).map_err(|e| Error::output(path, e))?;
     {
         let mut buf = std::io::BufWriter::new(tmp.as_file_mut());
         fill(&mut buf).map_err(|e| Error::output(path, e))?;
