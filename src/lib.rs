@@ -7,6 +7,7 @@
 //! * [`mesh`]: triangle meshes (procedural, OBJ) with normals and MikkTSpace tangents;
 //! * [`scene`] and [`camera`]: the TOML scene format and the view/projection matrices;
 //! * [`raster`]: the rasterizer, which knows vertices, varyings and pixels, nothing about fabric;
+//! * [`fabric`]: the paper's model as pure math (weave, MDF, deformation, BRDF, noise);
 //! * [`shade`]: the shading modes (Table 1 of the paper and the debug views) as [`raster::Shader`]s;
 //! * [`color`]: linear light → sRGB 8-bit, with the quantisation written down;
 //! * [`golden`]: golden images, exact comparison and difference images;
@@ -15,6 +16,7 @@
 pub mod camera;
 pub mod color;
 pub mod error;
+pub mod fabric;
 pub mod golden;
 pub mod math;
 pub mod mesh;

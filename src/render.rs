@@ -2,11 +2,13 @@
 //! mode per frame; everything below it is monomorphised) and runs the tiled pipeline or the
 //! naive oracle in a thread pool of the requested size.
 
+use crate::fabric::model::Model;
 use crate::mesh::Mesh;
 use crate::raster::{self, RasterConfig, Shader, Stats};
 use crate::scene::Scene;
 use crate::shade::blinn_phong::{Gouraud, Phong};
 use crate::shade::debug::{Depth, Facing, Normals, Overdraw, Tangents, Uv};
+use crate::shade::fabric::{self as fab, FabricShader};
 use crate::shade::{Mode, Uniforms};
 use crate::{Error, Result};
 use std::time::Instant;
@@ -70,20 +72,23 @@ pub fn render(scene: &Scene, mesh: &Mesh, opts: &RenderOptions) -> Result<Render
         .map_err(|e| Error::invalid("--threads", e))?;
     let u = Uniforms::new(scene);
     let m = (&scene.material).into();
-    pool.install(|| match scene.mode {
-        Mode::Gouraud => Ok(run(&Gouraud { u, m }, mesh, &cfg, opts)),
-        Mode::Phong => Ok(run(&Phong { u, m }, mesh, &cfg, opts)),
-        Mode::Normals => Ok(run(&Normals { u }, mesh, &cfg, opts)),
-        Mode::Uv => Ok(run(&Uv { u }, mesh, &cfg, opts)),
-        Mode::Tangents => Ok(run(&Tangents { u }, mesh, &cfg, opts)),
-        Mode::Depth => Ok(run(&Depth { u }, mesh, &cfg, opts)),
-        Mode::Facing => Ok(run(&Facing { u }, mesh, &cfg, opts)),
-        Mode::Overdraw => Ok(run(&Overdraw { u }, mesh, &cfg, opts)),
-        Mode::Aniso | Mode::Fabric => Err(Error::invalid(
-            format!("mode `{}`", scene.mode),
-            "is reserved for the fabric model, which is not implemented yet",
-        )),
-    })
+    let model = Model::new(&scene.fabric);
+    Ok(pool.install(|| match scene.mode {
+        Mode::Gouraud => run(&Gouraud { u, m }, mesh, &cfg, opts),
+        Mode::Phong => run(&Phong { u, m }, mesh, &cfg, opts),
+        Mode::Aniso => run(&FabricShader::<{ fab::ANISO }> { u, model }, mesh, &cfg, opts),
+        Mode::Fabric => run(&FabricShader::<{ fab::FULL }> { u, model }, mesh, &cfg, opts),
+        Mode::Normals => run(&Normals { u }, mesh, &cfg, opts),
+        Mode::Uv => run(&Uv { u }, mesh, &cfg, opts),
+        Mode::Tangents => run(&Tangents { u }, mesh, &cfg, opts),
+        Mode::Depth => run(&Depth { u }, mesh, &cfg, opts),
+        Mode::Facing => run(&Facing { u }, mesh, &cfg, opts),
+        Mode::Overdraw => run(&Overdraw { u }, mesh, &cfg, opts),
+        Mode::Yarn => run(&FabricShader::<{ fab::YARN }> { u, model }, mesh, &cfg, opts),
+        Mode::Sigma => run(&FabricShader::<{ fab::SIGMA }> { u, model }, mesh, &cfg, opts),
+        Mode::Deform => run(&FabricShader::<{ fab::DEFORM }> { u, model }, mesh, &cfg, opts),
+        Mode::Ao => run(&FabricShader::<{ fab::AO }> { u, model }, mesh, &cfg, opts),
+    }))
 }
 
 /// Draws with any shader over mesh vertices (also the entry point for tests' own shaders).

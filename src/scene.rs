@@ -40,6 +40,7 @@
 //! ```
 
 use crate::camera::Camera;
+use crate::fabric::FabricParams;
 use crate::raster::{Cull, MAX_SIDE};
 use crate::shade::Mode;
 use crate::{Error, Result};
@@ -63,6 +64,8 @@ pub struct Scene {
     pub camera: CameraDesc,
     pub lights: Vec<Light>,
     pub material: Material,
+    /// The fabric model of the `aniso`, `fabric` and model debug modes.
+    pub fabric: FabricParams,
     /// The folder relative mesh paths are resolved against (the scene file's).
     #[serde(skip)]
     pub base_dir: PathBuf,
@@ -165,6 +168,7 @@ impl Default for Scene {
                 },
             ],
             material: Material::default(),
+            fabric: FabricParams::default(),
             base_dir: PathBuf::new(),
         }
     }
@@ -337,7 +341,7 @@ impl Scene {
         if !(0.0..=10000.0).contains(&s) {
             return bad("material.shininess", format!("must be in 0..=10000, got {s}"));
         }
-        Ok(())
+        self.fabric.validate().or_else(|(key, msg)| bad(&key, msg))
     }
 
     pub fn camera(&self) -> Camera {

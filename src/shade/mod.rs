@@ -4,6 +4,7 @@
 
 pub mod blinn_phong;
 pub mod debug;
+pub mod fabric;
 
 use crate::mesh::Vertex;
 use crate::raster::ClipVertex;
@@ -19,9 +20,9 @@ pub enum Mode {
     Gouraud,
     /// Blinn–Phong per pixel from the interpolated normal (Table 1: "Per-pixel lighting").
     Phong,
-    /// Alternating anisotropy, eqs. 1–2 (Table 1: "Alternating anisotropy"). Not yet built.
+    /// Alternating anisotropy, eqs. 1–2: weave lookup and AS BRDF (Table 1: "Alternating anisotropy").
     Aniso,
-    /// The full method: deformed MDF, AO, thread noise (Table 1: "Proposed method"). Not yet built.
+    /// The full method: + deformed MDF (eqs. 3–4), AO (Fig. 6), thread noise (Table 1: "Proposed method").
     Fabric,
     /// Debug: the shading normal (after the two-sided flip) as `N · ½ + ½`.
     Normals,
@@ -35,10 +36,18 @@ pub enum Mode {
     Facing,
     /// Debug: how many fragments each pixel received (no depth test).
     Overdraw,
+    /// Debug: warp (amber) / weft (blue) / gap (black), shaded per thread index.
+    Yarn,
+    /// Debug: σ^u as red, σ^v as green, blue where the warp shows.
+    Sigma,
+    /// Debug: the MDF deformation of eq. 3, Δx as red, Δy as green.
+    Deform,
+    /// Debug: the approximate ambient occlusion of Fig. 6.
+    Ao,
 }
 
 impl Mode {
-    pub const ALL: [Mode; 10] = [
+    pub const ALL: [Mode; 14] = [
         Mode::Gouraud,
         Mode::Phong,
         Mode::Aniso,
@@ -49,6 +58,10 @@ impl Mode {
         Mode::Depth,
         Mode::Facing,
         Mode::Overdraw,
+        Mode::Yarn,
+        Mode::Sigma,
+        Mode::Deform,
+        Mode::Ao,
     ];
 
     pub fn name(self) -> &'static str {
@@ -63,12 +76,19 @@ impl Mode {
             Mode::Depth => "depth",
             Mode::Facing => "facing",
             Mode::Overdraw => "overdraw",
+            Mode::Yarn => "yarn",
+            Mode::Sigma => "sigma",
+            Mode::Deform => "deform",
+            Mode::Ao => "ao",
         }
     }
 
     /// Whether the mode reads texture coordinates (and so refuses a mesh without them).
     pub fn needs_uv(self) -> bool {
-        matches!(self, Mode::Uv | Mode::Tangents | Mode::Aniso | Mode::Fabric)
+        matches!(
+            self,
+            Mode::Uv | Mode::Tangents | Mode::Aniso | Mode::Fabric | Mode::Yarn | Mode::Sigma | Mode::Deform | Mode::Ao
+        )
     }
 }
 
