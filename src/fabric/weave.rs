@@ -238,11 +238,8 @@ mod tests {
             let (u, v) = (k as f32 * 0.0137, k as f32 * 0.0291);
             let s = classify(&p, &g, u, v);
             assert!(p.warp_up(s.end, s.pick));
-            assert_ne!(
-                s.yarn,
-                Yarn::Weft,
-                "with only warp on top, a weft shows only through the gap"
-            );
+            // With only warp on top, the weft shows exactly where the warp ends leave a gap.
+            assert_eq!(s.yarn == Yarn::Weft, s.sigma_u.abs() > 1.0, "at ({u}, {v})");
         }
         assert!(at_cell(&p, &FULL, 3, 5) == Yarn::Warp);
     }
