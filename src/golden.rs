@@ -147,17 +147,40 @@ pub enum Outcome {
 /// Checks (or blesses) one golden; mismatches write their difference image under `diff_dir`.
 pub fn check(entry: &Entry, dir: &Path, diff_dir: &Path, bless: bool, opts: &RenderOptions) -> Result<Outcome> {
     let actual = entry.render(dir, opts)?;
-    let png = entry.png(dir);
+    check_image(&entry.name, &actual, &entry.png(dir), diff_dir, bless)
+}
+
+/// The scale at which the paper's figures are kept as goldens (`golden/figures/NAME.png`).
+pub const FIGURE_SCALE: f32 = 0.3;
+
+/// Checks (or blesses) the golden of one of the paper's figures.
+pub fn check_figure(
+    fig: &crate::figures::Figure,
+    dir: &Path,
+    diff_dir: &Path,
+    bless: bool,
+    opts: &RenderOptions,
+) -> Result<Outcome> {
+    let actual = fig.image(opts)?;
+    let png = dir.join("figures").join(format!("{}.png", fig.name));
+    check_image(&format!("figure-{}", fig.name), &actual, &png, diff_dir, bless)
+}
+
+/// Compares `actual` with the PNG at `png` exactly, or overwrites it when blessing.
+pub fn check_image(name: &str, actual: &image::RgbImage, png: &Path, diff_dir: &Path, bless: bool) -> Result<Outcome> {
     if bless {
-        crate::output::write_png(&png, &actual)?;
+        if let Some(parent) = png.parent() {
+            std::fs::create_dir_all(parent).map_err(|e| Error::output(parent, e))?;
+        }
+        crate::output::write_png(png, actual)?;
         return Ok(Outcome::Blessed);
     }
-    let expected = match image::open(&png) {
+    let expected = match image::open(png) {
         Ok(img) => img.to_rgb8(),
         Err(_) if !png.exists() => return Ok(Outcome::Missing),
-        Err(e) => return Err(Error::input(&png, format!("cannot decode golden: {e}"))),
+        Err(e) => return Err(Error::input(png, format!("cannot decode golden: {e}"))),
     };
-    let diff = match compare(&expected, &actual) {
+    let diff = match compare(&expected, actual) {
         Some(d) if d.pixels == 0 => return Ok(Outcome::Match),
         Some(d) => d,
         None => {
@@ -168,7 +191,7 @@ pub fn check(entry: &Entry, dir: &Path, diff_dir: &Path, bless: bool, opts: &Ren
         }
     };
     std::fs::create_dir_all(diff_dir).map_err(|e| Error::output(diff_dir, e))?;
-    let diff_png = diff_dir.join(format!("{}.png", entry.name));
-    crate::output::write_png(&diff_png, &diff_image(&expected, &actual))?;
+    let diff_png = diff_dir.join(format!("{name}.png"));
+    crate::output::write_png(&diff_png, &diff_image(&expected, actual))?;
     Ok(Outcome::Differs { diff, diff_png })
 }

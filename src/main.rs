@@ -3,8 +3,12 @@
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use woven::fabric::FabricParams;
+use woven::fabric::mdf::Lobe;
+use woven::fabric::params::PRESETS;
 use woven::golden::{self, Manifest, Outcome};
 use woven::mesh::Mesh;
+use woven::plot::MdfPlot;
 use woven::raster::{MAX_SIDE, TILE_RANGE};
 use woven::render::{RenderOptions, render};
 use woven::scene::Scene;
@@ -17,7 +21,11 @@ Examples:
   woven render --mode normals -o normals.png    a debug view of the same scene
   woven render golden/scenes/sphere.toml --width 640 --height 480
   woven render --mesh my.obj --set camera.fov_y=30 --set lights.0.intensity=4
+  woven render --mode fabric --preset fig11b     the paper's twill (Fig. 11b)
+  woven render --mode yarn --set fabric.ends=20  which yarn is on top where
   woven render --print-scene > my-scene.toml    start a scene file from the defaults
+  woven figures -o figures                      the paper's figures with an index page
+  woven mdf --ex 20 --ey 2 --deform 0.3,0.2     one MDF plot (Fig. 4)
   woven golden                                  check every golden image
   woven golden --bless sphere-phong             re-bless one golden after an intended change";
 
@@ -35,6 +43,57 @@ enum Cmd {
     Render(RenderArgs),
     /// Render every golden image (or the NAMEs given) and compare it exactly with golden/.
     Golden(GoldenArgs),
+    /// Write the paper's figures (2, 4, 6, 7a–d, 10, 11a–b) as PNGs with an index page.
+    Figures(FiguresArgs),
+    /// Plot one microfacet distribution over the unit disk of (h.x, h.y) (Figs. 2a, 4).
+    Mdf(MdfArgs),
+}
+
+#[derive(Args)]
+struct FiguresArgs {
+    /// Output folder (created if missing).
+    #[arg(short, long, default_value = "figures")]
+    output: PathBuf,
+    /// Size relative to the full 640 × 400 renders (0.1..=4).
+    #[arg(long, default_value_t = 1.0)]
+    scale: f32,
+    /// Worker threads (0 = one per core).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+}
+
+#[derive(Args)]
+struct MdfArgs {
+    /// Eq. 1's exponent along x (the weft direction).
+    #[arg(long)]
+    ex: f32,
+    /// Eq. 1's exponent along y.
+    #[arg(long)]
+    ey: f32,
+    /// The deformation (Δx, Δy) of eq. 3, e.g. --deform 0.3,-0.2 (clamped to |d| ≤ 0.99).
+    #[arg(long, value_name = "DX,DY", value_parser = parse_pair, allow_hyphen_values = true)]
+    deform: Option<(f32, f32)>,
+    /// Plot the warp lobe (exponents swapped, eq. 2).
+    #[arg(long)]
+    warp: bool,
+    /// Side in pixels (32..=4096).
+    #[arg(long, default_value_t = 512)]
+    size: u32,
+    /// Output PNG.
+    #[arg(short, long, default_value = "mdf.png")]
+    output: PathBuf,
+}
+
+fn parse_pair(s: &str) -> std::result::Result<(f32, f32), String> {
+    let (a, b) = s.split_once(',').ok_or("expected two numbers DX,DY")?;
+    let p = |t: &str| {
+        t.trim()
+            .parse::<f32>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or(format!("`{t}` is not a finite number"))
+    };
+    Ok((p(a)?, p(b)?))
 }
 
 #[derive(Args)]
@@ -59,7 +118,11 @@ struct RenderArgs {
     /// Tile side in pixels (even, 8..=4096). The image does not depend on it.
     #[arg(long, default_value_t = 64)]
     tile: u32,
-    /// Override any scene key: camera.fov_y=30, lights.0.intensity=2, material.albedo=[1,0,0].
+    /// Fabric preset (fig7a..fig7d, fig11a, fig11b, silk-satin, cotton-twill, linen-plain, denim),
+    /// applied before the --set overrides.
+    #[arg(long)]
+    preset: Option<String>,
+    /// Override any scene key: camera.fov_y=30, lights.0.intensity=2, fabric.ex=20.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
     /// Output PNG (written to a temporary file, then renamed).
@@ -104,6 +167,8 @@ fn main() -> ExitCode {
     let result = match cli.cmd {
         Cmd::Render(a) => cmd_render(a),
         Cmd::Golden(a) => cmd_golden(a),
+        Cmd::Figures(a) => cmd_figures(a),
+        Cmd::Mdf(a) => cmd_mdf(a),
     };
     match result {
         Ok(code) => code,
@@ -137,6 +202,15 @@ fn cmd_render(a: RenderArgs) -> Result<ExitCode> {
         Some(p) => Scene::load(p)?,
         None => Scene::default(),
     };
+    if let Some(name) = &a.preset {
+        scene.fabric = FabricParams::preset(name).ok_or_else(|| {
+            let known: Vec<&str> = PRESETS.iter().map(|p| p.0).collect();
+            Error::invalid(
+                format!("--preset {name}"),
+                format!("unknown preset (known: {})", known.join(", ")),
+            )
+        })?;
+    }
     for s in &a.set {
         scene.apply_set(s)?;
     }
@@ -222,52 +296,108 @@ fn cmd_render(a: RenderArgs) -> Result<ExitCode> {
 
 fn cmd_golden(a: GoldenArgs) -> Result<ExitCode> {
     let manifest = Manifest::load(&a.dir)?;
+    let figures = woven::figures::all(golden::FIGURE_SCALE);
+    let figure_name = |f: &woven::figures::Figure| format!("figure-{}", f.name);
     for n in &a.names {
-        if !manifest.golden.iter().any(|e| &e.name == n) {
-            return Err(Error::invalid(format!("golden `{n}`"), "is not in the manifest"));
+        if !manifest.golden.iter().any(|e| &e.name == n) && !figures.iter().any(|f| &figure_name(f) == n) {
+            return Err(Error::invalid(
+                format!("golden `{n}`"),
+                "is not in the manifest nor a figure-NAME",
+            ));
         }
     }
+    let wanted = |name: &str| a.names.is_empty() || a.names.iter().any(|n| n == name);
     let opts = RenderOptions::default();
     let mut failed = 0;
-    for e in manifest
-        .golden
-        .iter()
-        .filter(|e| a.names.is_empty() || a.names.contains(&e.name))
-    {
-        match golden::check(e, &a.dir, &a.diff_dir, a.bless, &opts)? {
-            Outcome::Match => println!("ok       {}", e.name),
-            Outcome::Blessed => println!("blessed  {} -> {}", e.name, e.png(&a.dir).display()),
-            Outcome::Missing => {
-                failed += 1;
-                println!(
-                    "MISSING  {} (no {}; bless it with `woven golden --bless {}`)",
-                    e.name,
-                    e.png(&a.dir).display(),
-                    e.name
-                );
-            }
-            Outcome::SizeMismatch { expected, actual } => {
-                failed += 1;
-                println!(
-                    "SIZE     {}: golden is {}x{}, render is {}x{}",
-                    e.name, expected.0, expected.1, actual.0, actual.1
-                );
-            }
-            Outcome::Differs { diff, diff_png } => {
-                failed += 1;
-                println!(
-                    "DIFFERS  {}: {} pixels differ, by at most {} (expected | actual | diff: {})",
-                    e.name,
-                    diff.pixels,
-                    diff.max,
-                    diff_png.display()
-                );
-            }
+    let mut report = |name: &str, png: &std::path::Path, outcome: Outcome| match outcome {
+        Outcome::Match => println!("ok       {name}"),
+        Outcome::Blessed => println!("blessed  {name} -> {}", png.display()),
+        Outcome::Missing => {
+            failed += 1;
+            println!(
+                "MISSING  {name} (no {}; bless it with `woven golden --bless {name}`)",
+                png.display()
+            );
         }
+        Outcome::SizeMismatch { expected, actual } => {
+            failed += 1;
+            println!(
+                "SIZE     {name}: golden is {}x{}, render is {}x{}",
+                expected.0, expected.1, actual.0, actual.1
+            );
+        }
+        Outcome::Differs { diff, diff_png } => {
+            failed += 1;
+            println!(
+                "DIFFERS  {name}: {} pixels differ, by at most {} (expected | actual | diff: {})",
+                diff.pixels,
+                diff.max,
+                diff_png.display()
+            );
+        }
+    };
+    for e in manifest.golden.iter().filter(|e| wanted(&e.name)) {
+        let outcome = golden::check(e, &a.dir, &a.diff_dir, a.bless, &opts)?;
+        report(&e.name, &e.png(&a.dir), outcome);
+    }
+    for f in figures.iter().filter(|f| wanted(&figure_name(f))) {
+        let outcome = golden::check_figure(f, &a.dir, &a.diff_dir, a.bless, &opts)?;
+        report(
+            &figure_name(f),
+            &a.dir.join("figures").join(format!("{}.png", f.name)),
+            outcome,
+        );
     }
     Ok(if failed == 0 {
         ExitCode::SUCCESS
     } else {
         ExitCode::FAILURE
     })
+}
+
+fn cmd_figures(a: FiguresArgs) -> Result<ExitCode> {
+    if !(0.1..=4.0).contains(&a.scale) {
+        return Err(Error::invalid(
+            "--scale",
+            format!("{} is out of range (0.1..=4)", a.scale),
+        ));
+    }
+    let opts = RenderOptions {
+        threads: a.threads,
+        ..RenderOptions::default()
+    };
+    let count = woven::figures::all(a.scale).len() as u64;
+    let bar = indicatif::ProgressBar::new(count).with_style(
+        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}").expect("a valid progress template"),
+    );
+    let n = woven::figures::write_all(&a.output, a.scale, &opts, |name| {
+        bar.set_message(name.to_string());
+        bar.inc(1);
+    })?;
+    bar.finish_and_clear();
+    println!("woven: wrote {n} figures and index.md to {}", a.output.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+fn cmd_mdf(a: MdfArgs) -> Result<ExitCode> {
+    for (flag, e) in [("--ex", a.ex), ("--ey", a.ey)] {
+        if !(e > 0.0 && e <= 1e6) {
+            return Err(Error::invalid(flag, format!("{e} is out of range (0, 1e6]")));
+        }
+    }
+    if !(32..=4096).contains(&a.size) {
+        return Err(Error::invalid(
+            "--size",
+            format!("{} is out of range (32..=4096)", a.size),
+        ));
+    }
+    let plot = MdfPlot {
+        lobe: Lobe { ex: a.ex, ey: a.ey },
+        warp: a.warp,
+        deform: a.deform.unwrap_or((0.0, 0.0)),
+        size: a.size,
+    };
+    woven::output::write_png(&a.output, &plot.render())?;
+    println!("woven: MDF plot -> {}", a.output.display());
+    Ok(ExitCode::SUCCESS)
 }

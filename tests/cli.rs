@@ -232,3 +232,69 @@ fn help_shows_examples() {
     let h = String::from_utf8_lossy(&out.stdout);
     assert!(h.contains("Examples:") && h.contains("--set") && h.contains("--mode"));
 }
+
+#[test]
+fn fabric_inputs() {
+    fails(&[], &["render", "--preset", "fig12"], &["fig12", "fig11b"]);
+    fails(
+        &[],
+        &["render", "--mode", "fabric", "--set", "fabric.c_y=2"],
+        &["fabric.c_y", "[0, 1]", "2"],
+    );
+    fails(&[], &["render", "--set", "fabric.ex=0"], &["fabric.ex"]);
+    fails(&[], &["render", "--set", "fabric.weave.kind=tartan"], &["tartan"]);
+    fails(
+        &[],
+        &["render", "--set", "fabric.weave={kind='satin', n=6, move=2}"],
+        &["fabric.weave.move"],
+    );
+    fails(
+        &[(
+            "s.toml",
+            b"[fabric]\nweave = { kind = \"matrix\", rows = [\"10\", \"1\"] }\n",
+        )],
+        &["render", "s.toml"],
+        &["fabric.weave.rows"],
+    );
+    fails(&[], &["mdf", "--ex", "0", "--ey", "2"], &["--ex"]);
+    fails(&[], &["mdf", "--ex", "20", "--ey", "2", "--deform", "0.3"], &["DX,DY"]);
+    fails(&[], &["mdf", "--ex", "20", "--ey", "2", "--size", "8"], &["--size"]);
+    fails(&[], &["figures", "--scale", "0"], &["--scale"]);
+}
+
+#[test]
+fn presets_and_fabric_modes_render() {
+    let dir = tempfile::tempdir().unwrap();
+    for mode in ["aniso", "fabric", "yarn", "sigma", "deform", "ao"] {
+        let out = woven(
+            dir.path(),
+            &[
+                "render", "--mode", mode, "--preset", "fig11b", "--width", "64", "--height", "48", "-o", "f.png",
+            ],
+        );
+        assert!(out.status.success(), "{mode}: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    let out = woven(
+        dir.path(),
+        &[
+            "mdf", "--ex", "20", "--ey", "2", "--deform", "-0.3,0.2", "--warp", "--size", "64", "-o", "m.png",
+        ],
+    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(image::open(dir.path().join("m.png")).unwrap().width(), 64);
+}
+
+#[test]
+fn figures_write_every_figure_and_an_index() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = woven(dir.path(), &["figures", "-o", "figs", "--scale", "0.1"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let index = std::fs::read_to_string(dir.path().join("figs/index.md")).unwrap();
+    for name in [
+        "fig2a", "fig2b", "fig2c", "fig4", "fig6", "fig7a", "fig7b", "fig7c", "fig7d", "fig10", "fig11a", "fig11b",
+    ] {
+        assert!(dir.path().join(format!("figs/{name}.png")).exists(), "{name}.png");
+        assert!(index.contains(&format!("({name}.png)")), "index lacks {name}");
+    }
+    assert!(index.contains("e_x = 100") && index.contains("n_w = ∞"));
+}

@@ -20,18 +20,37 @@ fn goldens_match_exactly() {
     let bless = std::env::var("WOVEN_BLESS").is_ok_and(|v| v == "1");
     assert!(!(bless && std::env::var("CI").is_ok()), "blessing is never done in CI");
     let manifest = Manifest::load(&dir()).unwrap();
-    assert!(manifest.golden.len() >= 18);
+    assert!(manifest.golden.len() >= 26);
+    let figures = woven::figures::all(golden::FIGURE_SCALE);
+    assert_eq!(figures.len(), 12, "Figs. 2a, 2b, 2c, 4, 6, 7a-d, 10, 11a, 11b");
+    let opts = RenderOptions::default();
+    let outcomes = manifest
+        .golden
+        .iter()
+        .map(|e| {
+            (
+                e.name.clone(),
+                golden::check(e, &dir(), &diff_dir(), bless, &opts).unwrap(),
+            )
+        })
+        .chain(figures.iter().map(|f| {
+            let name = format!("figure-{}", f.name);
+            (
+                name,
+                golden::check_figure(f, &dir(), &diff_dir(), bless, &opts).unwrap(),
+            )
+        }));
     let mut failures = Vec::new();
-    for e in &manifest.golden {
-        match golden::check(e, &dir(), &diff_dir(), bless, &RenderOptions::default()).unwrap() {
+    for (name, outcome) in outcomes {
+        match outcome {
             Outcome::Match | Outcome::Blessed => {}
-            Outcome::Missing => failures.push(format!("{}: no golden PNG", e.name)),
+            Outcome::Missing => failures.push(format!("{name}: no golden PNG")),
             Outcome::SizeMismatch { expected, actual } => {
-                failures.push(format!("{}: golden {expected:?} vs render {actual:?}", e.name))
+                failures.push(format!("{name}: golden {expected:?} vs render {actual:?}"))
             }
             Outcome::Differs { diff, diff_png } => failures.push(format!(
                 "{}: {} pixels differ, by at most {} (see {})",
-                e.name,
+                name,
                 diff.pixels,
                 diff.max,
                 diff_png.display()
@@ -68,7 +87,14 @@ fn naive_oracle_matches_tiled_on_every_golden() {
 #[test]
 fn same_bytes_for_every_thread_count_and_tile_size() {
     let manifest = Manifest::load(&dir()).unwrap();
-    for name in ["cloth-phong", "sphere-gouraud", "near-clip-uv", "cloth-overdraw"] {
+    for name in [
+        "cloth-phong",
+        "sphere-gouraud",
+        "near-clip-uv",
+        "cloth-overdraw",
+        "swatch-fabric",
+        "denim-sphere-fabric",
+    ] {
         let e = manifest.golden.iter().find(|e| e.name == name).unwrap();
         let mut reference: Option<Vec<u8>> = None;
         for threads in [1, 2, 7] {

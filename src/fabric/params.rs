@@ -186,8 +186,8 @@ impl Default for FabricParams {
             slub: 0.0,
             slub_freq: 0.5,
             seed: 1,
-            warp_color: [0.40, 0.05, 0.06],
-            weft_color: [0.32, 0.04, 0.05],
+            warp_color: [0.12, 0.018, 0.024],
+            weft_color: [0.10, 0.015, 0.02],
             gap_albedo: [0.01, 0.01, 0.01],
             r_s: 0.04,
             filter: true,
@@ -301,8 +301,8 @@ fn fig11(weave: Weave) -> FabricParams {
         ex: 20.0,
         ey: 2.0,
         noise: 0.15,
-        warp_color: [0.55, 0.45, 0.12],
-        weft_color: [0.50, 0.40, 0.10],
+        warp_color: [0.30, 0.22, 0.05],
+        weft_color: [0.26, 0.19, 0.04],
         ..FabricParams::default()
     }
 }
