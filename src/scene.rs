@@ -7,7 +7,7 @@
 //!
 //! ```toml
 //! mesh = "meshes/drape.obj"     # or builtin:cloth, builtin:sphere, builtin:plane
-//! mode = "phong"                # gouraud, phong, normals, uv, tangents, depth, facing, overdraw
+//! mode = "fabric"               # gouraud, phong, aniso, fabric, or a debug view
 //! width = 1280
 //! height = 720
 //! background = [0.02, 0.02, 0.025]   # linear RGB
@@ -24,9 +24,9 @@
 //!
 //! [[lights]]
 //! kind = "directional"          # travels along `direction`
-//! direction = [-0.5, -0.6, -0.6]
+//! direction = [-0.3, -0.45, -1.0]
 //! color = [1.0, 0.96, 0.9]
-//! intensity = 1.7
+//! intensity = 3.2
 //!
 //! [[lights]]
 //! kind = "point"                # falls off as intensity / distance²
@@ -143,12 +143,13 @@ impl Default for CameraDesc {
     }
 }
 
-/// The built-in default scene: a folded hanging cloth under a warm key light and a cool fill.
+/// The built-in default scene: a folded hanging cloth in the full fabric model, under a warm key
+/// light from beside the camera (so the yarn highlights show) and a cool fill.
 impl Default for Scene {
     fn default() -> Self {
         Scene {
             mesh: "builtin:cloth".into(),
-            mode: Mode::Phong,
+            mode: Mode::Fabric,
             width: 1280,
             height: 720,
             background: [0.02, 0.02, 0.025],
@@ -157,9 +158,9 @@ impl Default for Scene {
             camera: CameraDesc::default(),
             lights: vec![
                 Light::Directional {
-                    direction: [-0.5, -0.6, -0.6],
+                    direction: [-0.3, -0.45, -1.0],
                     color: [1.0, 0.96, 0.9],
-                    intensity: 1.7,
+                    intensity: 3.2,
                 },
                 Light::Point {
                     position: [-2.0, 1.0, 2.0],

@@ -184,7 +184,7 @@ fn renders_and_reports() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let msg = String::from_utf8_lossy(&out.stdout);
     for word in [
-        "phong",
+        "fabric",
         "96x54",
         "ms",
         "triangles in",
