@@ -17,7 +17,7 @@ use woven::{Error, Result};
 
 const EXAMPLES: &str = "\
 Examples:
-  woven render                                  the built-in scene (folded cloth) → woven.png
+  woven render                                  the built-in scene (the simulated drape) → woven.png
   woven render --mode normals -o normals.png    a debug view of the same scene
   woven render golden/scenes/sphere.toml --width 640 --height 480
   woven render --mesh my.obj --set camera.fov_y=30 --set lights.0.intensity=4
@@ -26,6 +26,7 @@ Examples:
   woven render --print-scene > my-scene.toml    start a scene file from the defaults
   woven figures -o figures                      the paper's figures with an index page
   woven mdf --ex 20 --ey 2 --deform 0.3,0.2     one MDF plot (Fig. 4)
+  woven mesh drape --over table -o table.obj    a cloth simulated over a table edge
   woven golden                                  check every golden image
   woven golden --bless sphere-phong             re-bless one golden after an intended change";
 
@@ -47,6 +48,24 @@ enum Cmd {
     Figures(FiguresArgs),
     /// Plot one microfacet distribution over the unit disk of (h.x, h.y) (Figs. 2a, 4).
     Mdf(MdfArgs),
+    /// Generate a mesh as OBJ: swatch, sphere, cylinder, curtain, pillow, or drape (simulated).
+    Mesh(MeshArgs),
+}
+
+#[derive(Args)]
+struct MeshArgs {
+    /// What to generate.
+    #[arg(value_enum)]
+    kind: woven::mesh::procedural::Kind,
+    /// Output OBJ (default: KIND.obj).
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Resolution: grid cells per side (particles per side for the drape); 2..=1024.
+    #[arg(long)]
+    res: Option<u32>,
+    /// What the drape falls onto.
+    #[arg(long, value_enum, default_value = "sphere")]
+    over: woven::mesh::drape::Support,
 }
 
 #[derive(Args)]
@@ -100,7 +119,7 @@ fn parse_pair(s: &str) -> std::result::Result<(f32, f32), String> {
 struct RenderArgs {
     /// Scene file (TOML); the built-in default scene when omitted.
     scene: Option<PathBuf>,
-    /// Mesh to draw instead of the scene's: an OBJ file or builtin:cloth|sphere|plane.
+    /// Mesh to draw instead of the scene's: an OBJ file or builtin:drape|curtain|swatch|sphere|cylinder|pillow|plane.
     #[arg(long)]
     mesh: Option<String>,
     /// Shading mode (Table 1's gouraud and phong, or a debug view).
@@ -169,6 +188,7 @@ fn main() -> ExitCode {
         Cmd::Golden(a) => cmd_golden(a),
         Cmd::Figures(a) => cmd_figures(a),
         Cmd::Mdf(a) => cmd_mdf(a),
+        Cmd::Mesh(a) => cmd_mesh(a),
     };
     match result {
         Ok(code) => code,
@@ -291,6 +311,9 @@ fn cmd_render(a: RenderArgs) -> Result<ExitCode> {
             mesh.name, mesh.degenerate
         );
     }
+    for w in &mesh.warnings {
+        eprintln!("woven: warning: {w}");
+    }
     Ok(ExitCode::SUCCESS)
 }
 
@@ -399,5 +422,47 @@ fn cmd_mdf(a: MdfArgs) -> Result<ExitCode> {
     };
     woven::output::write_png(&a.output, &plot.render())?;
     println!("woven: MDF plot -> {}", a.output.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+fn cmd_mesh(a: MeshArgs) -> Result<ExitCode> {
+    use woven::mesh::drape::Support;
+    use woven::mesh::procedural::{Kind, generate};
+    let res = a.res.unwrap_or(a.kind.default_res());
+    if !(2..=1024).contains(&res) {
+        return Err(Error::invalid("--res", format!("{res} is out of range (2..=1024)")));
+    }
+    let out = a
+        .output
+        .unwrap_or_else(|| PathBuf::from(format!("{}.obj", a.kind.name())));
+    let dir = out
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    if !dir.is_dir() {
+        return Err(Error::output(&out, format!("folder {} does not exist", dir.display())));
+    }
+    let mut command = format!("woven mesh {} --res {res}", a.kind.name());
+    if a.kind == Kind::Drape && a.over != Support::Sphere {
+        command.push_str(" --over table");
+    }
+    let bar = indicatif::ProgressBar::new(0).with_style(
+        indicatif::ProgressStyle::with_template("simulating {bar:30} {pos}/{len} steps")
+            .expect("a valid progress template"),
+    );
+    let mesh = generate(a.kind, res, a.over, |done, total| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+    });
+    bar.finish_and_clear();
+    let text = woven::mesh::write::to_obj(&mesh, &format!("made by: {command}"), a.kind.writes_normals());
+    woven::output::write_atomic(&out, |w| w.write_all(text.as_bytes()))?;
+    println!(
+        "woven: {} ({} vertices, {} triangles) -> {}",
+        a.kind.name(),
+        mesh.vertices.len(),
+        mesh.triangles.len(),
+        out.display()
+    );
     Ok(ExitCode::SUCCESS)
 }

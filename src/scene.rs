@@ -6,7 +6,7 @@
 //! to a default), and so is any value outside its range; messages name the key.
 //!
 //! ```toml
-//! mesh = "meshes/drape.obj"     # or builtin:cloth, builtin:sphere, builtin:plane
+//! mesh = "builtin:drape"        # an OBJ path, or builtin:drape|curtain|swatch|sphere|cylinder|pillow|plane
 //! mode = "fabric"               # gouraud, phong, aniso, fabric, or a debug view
 //! width = 1280
 //! height = 720
@@ -15,10 +15,10 @@
 //! cull = "none"                 # none (two-sided cloth), back, front
 //!
 //! [camera]
-//! eye = [1.35, 0.35, 3.1]
-//! target = [0.05, 0.0, 0.0]
+//! eye = [2.4, 1.7, 3.2]
+//! target = [0.0, -0.15, 0.0]
 //! up = [0.0, 1.0, 0.0]
-//! fov_y = 40.0                  # degrees
+//! fov_y = 36.0                  # degrees
 //! near = 0.1
 //! far = 50.0
 //!
@@ -51,7 +51,7 @@ use std::path::{Path, PathBuf};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Scene {
-    /// An OBJ path (relative to the scene file) or `builtin:NAME`.
+    /// An OBJ path (relative to the scene file) or `builtin:NAME` (see [`crate::mesh::BUILTINS`]).
     pub mesh: String,
     pub mode: Mode,
     pub width: u32,
@@ -133,22 +133,23 @@ impl Default for Material {
 impl Default for CameraDesc {
     fn default() -> Self {
         CameraDesc {
-            eye: [1.35, 0.35, 3.1],
-            target: [0.05, 0.0, 0.0],
+            eye: [2.4, 1.7, 3.2],
+            target: [0.0, -0.15, 0.0],
             up: [0.0, 1.0, 0.0],
-            fov_y: 40.0,
+            fov_y: 36.0,
             near: 0.1,
             far: 50.0,
         }
     }
 }
 
-/// The built-in default scene: a folded hanging cloth in the full fabric model, under a warm key
-/// light from beside the camera (so the yarn highlights show) and a cool fill.
+/// The built-in default scene: the simulated drape (`meshes/drape.obj`, a square cloth fallen
+/// over a sphere) in the full fabric model, under a warm key light from beside the camera (so
+/// the yarn highlights show) and a cool fill.
 impl Default for Scene {
     fn default() -> Self {
         Scene {
-            mesh: "builtin:cloth".into(),
+            mesh: "builtin:drape".into(),
             mode: Mode::Fabric,
             width: 1280,
             height: 720,

@@ -298,3 +298,46 @@ fn figures_write_every_figure_and_an_index() {
     }
     assert!(index.contains("e_x = 100") && index.contains("n_w = ∞"));
 }
+
+#[test]
+fn mesh_command_writes_what_the_references_hold() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = woven(dir.path(), &["mesh", "swatch", "--res", "4", "-o", "s.obj"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let want = std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/meshes/swatch-4.obj")).unwrap();
+    assert_eq!(std::fs::read(dir.path().join("s.obj")).unwrap(), want);
+    let out = woven(
+        dir.path(),
+        &["mesh", "drape", "--res", "10", "--over", "table", "-o", "t.obj"],
+    );
+    assert!(out.status.success());
+    let want = std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/meshes/drape-table-10.obj")).unwrap();
+    assert_eq!(std::fs::read(dir.path().join("t.obj")).unwrap(), want);
+    fails(&[], &["mesh", "drape", "--res", "1"], &["--res", "1"]);
+    fails(&[], &["mesh", "drape", "--res", "5000"], &["--res"]);
+    fails(
+        &[],
+        &["mesh", "sphere", "-o", "no/dir/s.obj"],
+        &["cannot write", "no/dir/s.obj"],
+    );
+    fails(&[], &["mesh", "teapot"], &["teapot"]);
+}
+
+#[test]
+fn missing_material_library_is_a_warning() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("m.obj"),
+        "mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+    )
+    .unwrap();
+    let out = woven(
+        dir.path(),
+        &[
+            "render", "--mesh", "m.obj", "--mode", "phong", "--width", "32", "--height", "32", "-o", "o.png",
+        ],
+    );
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("warning") && err.contains("gone.mtl"), "{err}");
+}

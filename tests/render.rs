@@ -110,7 +110,7 @@ fn interpolation_is_perspective_correct() {
 fn back_faces_are_lit_with_the_flipped_normal() {
     // From behind, the cloth shows its back: with two-sided shading it is lit, not black, and
     // the facing view marks it red.
-    let base = "mesh = 'builtin:cloth'\nwidth = 64\nheight = 48\nambient = [0.0, 0.0, 0.0]\n\
+    let base = "mesh = 'builtin:cloth'\nmode = 'phong'\nwidth = 64\nheight = 48\nambient = [0.0, 0.0, 0.0]\n\
                 [camera]\neye = [0.0, 0.0, -3.0]\ntarget = [0.0, 0.0, 0.0]\n\
                 [[lights]]\nkind = 'directional'\ndirection = [0.0, 0.0, 1.0]\n";
     let mesh = Mesh::load("builtin:cloth", Path::new(".")).unwrap();

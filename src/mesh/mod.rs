@@ -4,9 +4,11 @@
 //! triangle, unit normals, and (when it has UVs) MikkTSpace tangents whose `w` is the handedness
 //! sign (`bitangent = w · N × T`, so mirrored UVs flip the bitangent).
 
+pub mod drape;
 pub mod obj;
 pub mod procedural;
 pub mod tangent;
+pub mod write;
 
 use crate::{Error, Result};
 use glam::{Vec2, Vec3, Vec4};
@@ -32,12 +34,16 @@ pub struct Mesh {
     /// Counter-clockwise (seen from the front) vertex indices.
     pub triangles: Vec<[u32; 3]>,
     pub has_uv: bool,
-    /// Triangles dropped because two of their indices were the same vertex.
+    /// Triangles dropped because they have no area (a repeated index or collinear corners).
     pub degenerate: usize,
+    /// Things worth saying that did not stop the load (a missing material library, say).
+    pub warnings: Vec<String>,
 }
 
 /// The meshes built into the binary, usable as `builtin:NAME` wherever a mesh path goes.
-pub const BUILTINS: [&str; 3] = ["cloth", "sphere", "plane"];
+pub const BUILTINS: [&str; 8] = [
+    "drape", "curtain", "cloth", "swatch", "sphere", "cylinder", "pillow", "plane",
+];
 
 impl Mesh {
     /// Builds and validates a mesh. Missing normals are computed (area-weighted); tangents are
@@ -91,14 +97,15 @@ impl Mesh {
                     format!("face {} uses vertex {} but there are only {n}", f + 1, bad as u64 + 1),
                 ));
             }
-            if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+            let [a, b, c] = t.map(|i| positions[i as usize]);
+            if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || (b - a).cross(c - a) == Vec3::ZERO {
                 degenerate += 1;
             } else {
                 kept.push(*t);
             }
         }
         if kept.is_empty() {
-            return Err(Error::input(&name, "has no faces with three distinct vertices"));
+            return Err(Error::input(&name, "has no faces with a non-zero area"));
         }
         let normals = match normals {
             Some(nrm) => nrm
@@ -127,6 +134,7 @@ impl Mesh {
             triangles: kept,
             has_uv,
             degenerate,
+            warnings: Vec::new(),
         };
         if has_uv {
             tangent::generate(&mut mesh);

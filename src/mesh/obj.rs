@@ -49,9 +49,22 @@ pub fn parse(path: &Path, bytes: &[u8]) -> Result<Mesh> {
         ignore_points: true,
         ignore_lines: true,
     };
-    let (models, _materials) =
-        tobj::load_obj_buf(&mut text.as_bytes(), &opts, |_| Err(tobj::LoadError::OpenFileFailed))
-            .map_err(|e| Error::input(path, format!("malformed OBJ: {e}")))?;
+    // Materials are not used (the scene says how to shade), but a library the file names and
+    // that is not there is worth a warning: the file may not be what its author exported.
+    let dir = path.parent().unwrap_or(Path::new("."));
+    // tobj takes the material loader as `Fn`, so the warnings it collects need a RefCell.
+    let warnings = std::cell::RefCell::new(Vec::new());
+    let (models, _materials) = tobj::load_obj_buf(&mut text.as_bytes(), &opts, |lib| {
+        if !dir.join(lib).is_file() {
+            warnings.borrow_mut().push(format!(
+                "{}: mtllib {} not found (materials are not used)",
+                path.display(),
+                lib.display()
+            ));
+        }
+        Err(tobj::LoadError::OpenFileFailed)
+    })
+    .map_err(|e| Error::input(path, format!("malformed OBJ: {e}")))?;
     let mut positions = Vec::new();
     let mut normals = Vec::new();
     let mut uvs = Vec::new();
@@ -81,13 +94,10 @@ pub fn parse(path: &Path, bytes: &[u8]) -> Result<Mesh> {
         ));
     }
     let name = path.display().to_string();
-    Mesh::new(
-        name,
-        positions,
-        all_normals.then_some(normals),
-        all_uvs.then_some(uvs),
-        triangles,
-    )
+    let normals = all_normals.then_some(normals);
+    let mut mesh = Mesh::new(name, positions, normals, all_uvs.then_some(uvs), triangles)?;
+    mesh.warnings = warnings.into_inner();
+    Ok(mesh)
 }
 
 /// Checks what tobj does not report with a line number: numbers that are not numbers or not
