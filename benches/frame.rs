@@ -1,62 +1,154 @@
-//! Criterion benches of whole frames and of the stages before shading, so that a change to the
-//! rasterizer shows its cost. `cargo bench` runs them; `woven bench` (the Table 1 reproduction)
-//! is the product-level benchmark.
+//! Criterion benches: whole frames per mode, each mode's shading kernel over a fixed batch of
+//! fragments, the raster-only frame, and the stages before shading (vertex, clip + setup,
+//! binning), so that any change shows its cost. `woven bench` is the product-level benchmark
+//! (Table 1); these are for looking at one piece.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use std::path::Path;
+use woven::bench::Unshaded;
+use woven::fabric::model::Model;
 use woven::mesh::Mesh;
-use woven::raster::{self, RasterConfig};
-use woven::render::{RenderOptions, render};
+use woven::raster::fragment::Quad;
+use woven::raster::{self, ClipVertex, Fragment, MAX_VARYINGS, RasterConfig, Shader};
+use woven::render::{RenderOptions, run};
 use woven::scene::Scene;
-use woven::shade::blinn_phong::Phong;
-use woven::shade::{Mode, Uniforms};
+use woven::shade::Uniforms;
+use woven::shade::blinn_phong::{Gouraud, Phong};
+use woven::shade::fabric::{ANISO, FULL, FabricShader};
 
-fn scene() -> (Scene, Mesh) {
-    let s = Scene::default();
-    let mesh = Mesh::load(&s.mesh, Path::new(".")).unwrap();
-    (s, mesh)
-}
+const BENCH_SCENE: &str = include_str!("../meshes/bench.toml");
 
-fn frames(c: &mut Criterion) {
-    let (mut s, mesh) = scene();
-    let mut g = c.benchmark_group("frame_1280x720");
-    g.sample_size(30);
-    for mode in [Mode::Gouraud, Mode::Phong, Mode::Normals, Mode::Overdraw] {
-        s.mode = mode;
-        g.bench_function(mode.name(), |b| {
-            b.iter(|| black_box(render(&s, &mesh, &RenderOptions::default()).unwrap().stats))
-        });
-    }
-    g.finish();
-}
-
-fn front_end(c: &mut Criterion) {
-    let (s, mesh) = scene();
-    let shader = Phong {
-        u: Uniforms::new(&s),
-        m: (&s.material).into(),
-    };
+fn scene() -> (Scene, Mesh, RasterConfig) {
+    let s = Scene::parse(BENCH_SCENE, std::path::Path::new("meshes/bench.toml")).unwrap();
+    let mesh = s.load_mesh().unwrap();
     let cfg = RasterConfig {
         width: s.width,
         height: s.height,
         tile: 64,
         cull: s.cull,
     };
-    let clip = raster::vertex::run(&shader, &mesh.vertices);
-    let (tris, _) = raster::setup::run::<Phong>(&clip, &mesh.triangles, &cfg);
-    let mut g = c.benchmark_group("front_end");
-    g.bench_function("vertex", |b| {
-        b.iter(|| black_box(raster::vertex::run(&shader, &mesh.vertices).len()))
-    });
-    g.bench_function("clip_setup", |b| {
-        b.iter(|| black_box(raster::setup::run::<Phong>(&clip, &mesh.triangles, &cfg).0.len()))
-    });
-    g.bench_function("bin", |b| {
-        b.iter(|| black_box(raster::bin::bin(&tris, &cfg).lists.len()))
-    });
-    g.finish();
+    (s, mesh, cfg)
 }
 
-criterion_group!(benches, frames, front_end);
+fn frame<S: Shader<Vertex = woven::mesh::Vertex>>(
+    c: &mut Criterion,
+    name: &str,
+    shader: &S,
+    mesh: &Mesh,
+    cfg: &RasterConfig,
+) {
+    let opts = RenderOptions::default();
+    c.bench_function(name, |b| {
+        b.iter(|| black_box(run(shader, mesh, cfg, &opts).stats.pixels_shaded))
+    });
+}
+
+fn frames(c: &mut Criterion) {
+    let (s, mesh, cfg) = scene();
+    let u = Uniforms::new(&s);
+    let m = (&s.material).into();
+    let model = Model::new(&s.fabric);
+    frame(c, "frame/gouraud", &Gouraud { u: u.clone(), m }, &mesh, &cfg);
+    frame(c, "frame/phong", &Phong { u: u.clone(), m }, &mesh, &cfg);
+    frame(
+        c,
+        "frame/aniso",
+        &FabricShader::<ANISO> {
+            u: u.clone(),
+            model: model.clone(),
+        },
+        &mesh,
+        &cfg,
+    );
+    frame(
+        c,
+        "frame/fabric",
+        &FabricShader::<FULL> { u: u.clone(), model },
+        &mesh,
+        &cfg,
+    );
+    frame(c, "frame/raster-only", &Unshaded { u }, &mesh, &cfg);
+}
+
+/// 4096 quads of varyings taken from real vertices of the mesh (interpolated halfway between
+/// neighbours), shaded lane by lane: the fragment kernel alone, no rasterization.
+fn kernel<S: Shader<Vertex = woven::mesh::Vertex>>(c: &mut Criterion, name: &str, shader: &S, mesh: &Mesh) {
+    let outs: Vec<ClipVertex> = mesh
+        .vertices
+        .iter()
+        .step_by(3)
+        .take(4097)
+        .map(|v| shader.vertex(v))
+        .collect();
+    let quads: Vec<Quad> = outs
+        .windows(2)
+        .map(|w| {
+            let mut q = Quad {
+                vary: [[0.0; MAX_VARYINGS]; 4],
+            };
+            for (l, lane) in q.vary.iter_mut().enumerate() {
+                let t = l as f32 / 4.0;
+                for (k, v) in lane.iter_mut().enumerate() {
+                    *v = w[0].vary[k] + (w[1].vary[k] - w[0].vary[k]) * t;
+                }
+            }
+            q
+        })
+        .collect();
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            let mut acc = glam::Vec3::ZERO;
+            for q in &quads {
+                for l in 0..4 {
+                    acc += shader.fragment(&Fragment::new(q, l, 0, 0, 0.5, true));
+                }
+            }
+            black_box(acc)
+        })
+    });
+}
+
+fn kernels(c: &mut Criterion) {
+    let (s, mesh, _) = scene();
+    let u = Uniforms::new(&s);
+    let m = (&s.material).into();
+    let model = Model::new(&s.fabric);
+    kernel(c, "kernel16k/gouraud", &Gouraud { u: u.clone(), m }, &mesh);
+    kernel(c, "kernel16k/phong", &Phong { u: u.clone(), m }, &mesh);
+    kernel(
+        c,
+        "kernel16k/aniso",
+        &FabricShader::<ANISO> {
+            u: u.clone(),
+            model: model.clone(),
+        },
+        &mesh,
+    );
+    kernel(c, "kernel16k/fabric", &FabricShader::<FULL> { u, model }, &mesh);
+}
+
+fn front_end(c: &mut Criterion) {
+    let (s, mesh, cfg) = scene();
+    let shader = Phong {
+        u: Uniforms::new(&s),
+        m: (&s.material).into(),
+    };
+    let clip = raster::vertex::run(&shader, &mesh.vertices);
+    let (tris, _) = raster::setup::run::<Phong>(&clip, &mesh.triangles, &cfg);
+    c.bench_function("stage/vertex", |b| {
+        b.iter(|| black_box(raster::vertex::run(&shader, &mesh.vertices).len()))
+    });
+    c.bench_function("stage/clip_setup", |b| {
+        b.iter(|| black_box(raster::setup::run::<Phong>(&clip, &mesh.triangles, &cfg).0.len()))
+    });
+    c.bench_function("stage/bin", |b| {
+        b.iter(|| black_box(raster::bin::bin(&tris, &cfg).lists.len()))
+    });
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(20);
+    targets = frames, kernels, front_end
+}
 criterion_main!(benches);

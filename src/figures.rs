@@ -217,7 +217,7 @@ impl Figure {
             Build::Renders(scenes) => {
                 let mut v = Vec::new();
                 for s in scenes {
-                    let mesh = crate::mesh::Mesh::load(&s.mesh, &s.base_dir)?;
+                    let mesh = s.load_mesh()?;
                     v.push(render(s, &mesh, opts)?.image);
                 }
                 v

@@ -6,7 +6,6 @@
 //! `expected | actual | difference × 16` side by side to `target/golden-diff/NAME.png`.
 //! Blessing (overwriting the PNGs) is explicit: `woven golden --bless` or `WOVEN_BLESS=1`.
 
-use crate::mesh::Mesh;
 use crate::render::{RenderOptions, render};
 use crate::scene::Scene;
 use crate::shade::Mode;
@@ -84,7 +83,7 @@ impl Entry {
     /// Renders the entry.
     pub fn render(&self, dir: &Path, opts: &RenderOptions) -> Result<image::RgbImage> {
         let scene = self.scene(dir)?;
-        let mesh = Mesh::load(&scene.mesh, &scene.base_dir)?;
+        let mesh = scene.load_mesh()?;
         Ok(render(&scene, &mesh, opts)?.image)
     }
 }

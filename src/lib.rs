@@ -13,7 +13,9 @@
 //! * [`golden`]: golden images, exact comparison and difference images;
 //! * [`render`]: the glue that turns a scene and a mode into pixels.
 
+pub mod bench;
 pub mod camera;
+pub mod chart;
 pub mod color;
 pub mod error;
 pub mod fabric;

@@ -7,7 +7,6 @@ use woven::fabric::FabricParams;
 use woven::fabric::mdf::Lobe;
 use woven::fabric::params::PRESETS;
 use woven::golden::{self, Manifest, Outcome};
-use woven::mesh::Mesh;
 use woven::plot::MdfPlot;
 use woven::raster::{MAX_SIDE, TILE_RANGE};
 use woven::render::{RenderOptions, render};
@@ -50,6 +49,46 @@ enum Cmd {
     Mdf(MdfArgs),
     /// Generate a mesh as OBJ: swatch, sphere, cylinder, curtain, pillow, or drape (simulated).
     Mesh(MeshArgs),
+    /// Reproduce the paper's Table 1: the cost of phong, aniso and fabric relative to gouraud.
+    Bench(BenchArgs),
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Sweep {
+    Resolution,
+    Triangles,
+    Threads,
+}
+
+#[derive(Args)]
+struct BenchArgs {
+    /// Scene file; the built-in bench scene (meshes/bench.toml) when omitted.
+    scene: Option<PathBuf>,
+    #[arg(long)]
+    width: Option<u32>,
+    #[arg(long)]
+    height: Option<u32>,
+    /// Measured rounds (each renders every mode once, in a rotating order); 1..=10000.
+    #[arg(long, default_value_t = 30)]
+    rounds: usize,
+    /// Warm-up rounds, not measured.
+    #[arg(long, default_value_t = 3)]
+    warmup: usize,
+    /// Thread counts, comma-separated; `all` is one per core.
+    #[arg(long, default_value = "1,all")]
+    threads: String,
+    /// Write every round's times and the machine as JSON.
+    #[arg(long)]
+    json: Option<PathBuf>,
+    /// Write a PNG chart of woven's ratios beside the paper's.
+    #[arg(long)]
+    chart: Option<PathBuf>,
+    /// Write the tables as Markdown.
+    #[arg(long)]
+    markdown: Option<PathBuf>,
+    /// Instead of Table 1: how the cost grows with the work.
+    #[arg(long, value_enum)]
+    sweep: Option<Sweep>,
 }
 
 #[derive(Args)]
@@ -189,6 +228,7 @@ fn main() -> ExitCode {
         Cmd::Figures(a) => cmd_figures(a),
         Cmd::Mdf(a) => cmd_mdf(a),
         Cmd::Mesh(a) => cmd_mesh(a),
+        Cmd::Bench(a) => cmd_bench(a),
     };
     match result {
         Ok(code) => code,
@@ -236,12 +276,12 @@ fn cmd_render(a: RenderArgs) -> Result<ExitCode> {
     }
     if let Some(m) = &a.mesh {
         // A --mesh path is relative to where woven runs, not to the scene file.
-        scene.mesh = if m.starts_with("builtin:") {
+        scene.mesh = woven::scene::MeshSource::One(if m.starts_with("builtin:") {
             m.clone()
         } else {
             let cwd = std::env::current_dir().map_err(|e| Error::invalid("--mesh", e))?;
             cwd.join(m).display().to_string()
-        };
+        });
     }
     if let Some(m) = a.mode {
         scene.mode = m;
@@ -276,7 +316,7 @@ fn cmd_render(a: RenderArgs) -> Result<ExitCode> {
             format!("folder {} does not exist", dir.display()),
         ));
     }
-    let mesh = Mesh::load(&scene.mesh, &scene.base_dir)?;
+    let mesh = scene.load_mesh()?;
     let opts = RenderOptions {
         threads: a.threads,
         tile: a.tile,
@@ -464,5 +504,290 @@ fn cmd_mesh(a: MeshArgs) -> Result<ExitCode> {
         mesh.triangles.len(),
         out.display()
     );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The bench scene, built in so that `woven bench` runs from any folder.
+const BENCH_SCENE: &str = include_str!("../meshes/bench.toml");
+
+fn parse_threads(list: &str) -> Result<Vec<usize>> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut v = Vec::new();
+    for part in list.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+        let n = if part == "all" {
+            cores
+        } else {
+            part.parse::<usize>()
+                .ok()
+                .filter(|n| (1..=woven::render::MAX_THREADS).contains(n))
+                .ok_or_else(|| {
+                    Error::invalid(
+                        format!("--threads {list}"),
+                        format!("`{part}` is not a thread count (1..=256 or all)"),
+                    )
+                })?
+        };
+        if !v.contains(&n) {
+            v.push(n);
+        }
+    }
+    if v.is_empty() {
+        return Err(Error::invalid(format!("--threads {list}"), "names no thread count"));
+    }
+    Ok(v)
+}
+
+fn progress_bar(total: u64, what: &str) -> indicatif::ProgressBar {
+    indicatif::ProgressBar::new(total).with_style(
+        indicatif::ProgressStyle::with_template(&format!("{what} {{bar:30}} {{pos}}/{{len}} frames {{msg}}"))
+            .expect("a valid progress template"),
+    )
+}
+
+fn cmd_bench(a: BenchArgs) -> Result<ExitCode> {
+    use woven::bench::{self, Runner};
+    if !(1..=10_000).contains(&a.rounds) {
+        return Err(Error::invalid(
+            "--rounds",
+            format!("{} is out of range (1..=10000)", a.rounds),
+        ));
+    }
+    if a.warmup > 1000 {
+        return Err(Error::invalid(
+            "--warmup",
+            format!("{} is out of range (0..=1000)", a.warmup),
+        ));
+    }
+    let threads = parse_threads(&a.threads)?;
+    let mut scene = match &a.scene {
+        Some(p) => Scene::load(p)?,
+        None => Scene::parse(BENCH_SCENE, std::path::Path::new("meshes/bench.toml"))?,
+    };
+    if let Some(w) = side("--width", a.width)? {
+        scene.width = w;
+    }
+    if let Some(h) = side("--height", a.height)? {
+        scene.height = h;
+    }
+    scene.validate()?;
+    for p in [&a.json, &a.chart, &a.markdown].into_iter().flatten() {
+        let dir = p
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(std::path::Path::new("."));
+        if !dir.is_dir() {
+            return Err(Error::output(p, format!("folder {} does not exist", dir.display())));
+        }
+    }
+    let scene_name = a
+        .scene
+        .as_ref()
+        .map_or("meshes/bench.toml (built in)".to_string(), |p| p.display().to_string());
+    let mesh = scene.load_mesh()?;
+    if let Some(kind) = a.sweep {
+        return bench_sweep(kind, &scene, &mesh, &a, &threads);
+    }
+    let frames = (threads.len() * (a.rounds + a.warmup) * 5) as u64;
+    let bar = progress_bar(frames, "bench");
+    let mut tables = Vec::new();
+    for &t in &threads {
+        let runner = Runner::new(&scene, &mesh, t)?;
+        bar.set_message(format!("{} threads", runner.threads));
+        tables.push(bench::table(&runner, a.rounds, a.warmup, || bar.inc(1)));
+    }
+    bar.finish_and_clear();
+    let header = format!(
+        "woven bench: {scene_name}, {}x{}, {} triangles, {} rounds after {} warm-up",
+        scene.width,
+        scene.height,
+        mesh.triangles.len(),
+        a.rounds,
+        a.warmup
+    );
+    for t in &tables {
+        println!("{}", bench::format_table(t, &header));
+    }
+    let speedup = bench::speedups(&tables);
+    if let Some(s) = &speedup {
+        println!("{s}");
+    }
+    let report = bench::Report {
+        machine: bench::Machine::here(),
+        scene: scene_name,
+        mesh: mesh.name.clone(),
+        width: scene.width,
+        height: scene.height,
+        triangles: mesh.triangles.len(),
+        rounds: a.rounds,
+        warmup: a.warmup,
+        tables,
+    };
+    if let Some(p) = &a.json {
+        let text = serde_json::to_string_pretty(&report).map_err(|e| Error::output(p, e))?;
+        woven::output::write_atomic(p, |w| w.write_all(text.as_bytes()))?;
+    }
+    if let Some(p) = &a.chart {
+        let t = report.tables.last().expect("at least one thread count");
+        let png = bench::chart(t);
+        woven::output::write_atomic(p, |w| w.write_all(&png))?;
+    }
+    if let Some(p) = &a.markdown {
+        let mut md = format!(
+            "{header}
+
+"
+        );
+        for t in &report.tables {
+            md += &bench::markdown_table(t);
+            md += "\n";
+        }
+        if let Some(s) = &speedup {
+            md += &format!("{s}\n");
+        }
+        woven::output::write_atomic(p, |w| w.write_all(md.as_bytes()))?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn bench_sweep(
+    kind: Sweep,
+    scene: &Scene,
+    mesh: &woven::mesh::Mesh,
+    a: &BenchArgs,
+    threads: &[usize],
+) -> Result<ExitCode> {
+    use woven::bench::{self, Runner};
+    let all = *threads.last().expect("at least one thread count");
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    // (label, x value for the chart, scene, mesh, threads)
+    let mut points: Vec<(String, f64, Scene, woven::mesh::Mesh, usize)> = Vec::new();
+    match kind {
+        Sweep::Resolution => {
+            for (w, h) in [(320, 180), (640, 360), (1280, 720), (1920, 1080), (3840, 2160)] {
+                let s = Scene {
+                    width: w,
+                    height: h,
+                    ..scene.clone()
+                };
+                points.push((format!("{w}x{h}"), (w * h) as f64, s, mesh.clone(), all));
+            }
+        }
+        Sweep::Triangles => {
+            let mut meshes = Vec::new();
+            for res in [32, 64] {
+                let src = format!("builtin:drape@{res}");
+                meshes.push(woven::mesh::Mesh::load(&src, std::path::Path::new("."))?);
+            }
+            let mut m = woven::mesh::Mesh::load("builtin:drape", std::path::Path::new("."))?;
+            for _ in 0..4 {
+                let next = m.subdivide();
+                meshes.push(m);
+                m = next;
+            }
+            for m in meshes {
+                points.push((
+                    format!("{} tris", m.triangles.len()),
+                    m.triangles.len() as f64,
+                    scene.clone(),
+                    m,
+                    all,
+                ));
+            }
+        }
+        Sweep::Threads => {
+            for t in 1..=cores {
+                points.push((format!("{t} threads"), t as f64, scene.clone(), mesh.clone(), t));
+            }
+        }
+    }
+    let frames = (points.len() * (a.rounds + a.warmup) * 5) as u64;
+    let bar = progress_bar(frames, "sweep");
+    let mut rows = Vec::new();
+    for (label, x, s, m, t) in &points {
+        bar.set_message(label.clone());
+        let runner = Runner::new(s, m, *t)?;
+        rows.push((
+            label.clone(),
+            *x,
+            bench::table(&runner, a.rounds, a.warmup, || bar.inc(1)),
+        ));
+    }
+    bar.finish_and_clear();
+    let what = match kind {
+        Sweep::Resolution => "resolution",
+        Sweep::Triangles => "triangles",
+        Sweep::Threads => "threads",
+    };
+    let mut text = format!(
+        "woven bench --sweep {what}: median ms/frame ({} rounds after {} warm-up)\n",
+        a.rounds, a.warmup
+    );
+    text += &format!(
+        "{:<16} {:>10} {:>10} {:>10} {:>10} {:>12} {:>14}\n",
+        what, "gouraud", "phong", "aniso", "fabric", "raster-only", "fabric ns/px"
+    );
+    for (label, _, t) in &rows {
+        let ms: Vec<String> = t.rows.iter().map(|r| format!("{:>10.2}", r.median_ms)).collect();
+        text += &format!(
+            "{label:<16} {} {:>2} {:>14.1}\n",
+            ms[..4].join(" "),
+            ms[4],
+            t.rows[3].ns_per_shaded_pixel
+        );
+    }
+    print!("{text}");
+    if let Some(p) = &a.markdown {
+        woven::output::write_atomic(p, |w| w.write_all(format!("```\n{text}```\n").as_bytes()))?;
+    }
+    if let Some(p) = &a.json {
+        #[derive(serde::Serialize)]
+        struct Point<'a> {
+            label: &'a str,
+            x: f64,
+            table: &'a bench::ThreadTable,
+        }
+        let pts: Vec<Point> = rows
+            .iter()
+            .map(|(l, x, t)| Point {
+                label: l,
+                x: *x,
+                table: t,
+            })
+            .collect();
+        let text = serde_json::to_string_pretty(
+            &serde_json::json!({ "machine": bench::Machine::here(), "sweep": what, "points": pts }),
+        )
+        .map_err(|e| Error::output(p, e))?;
+        woven::output::write_atomic(p, |w| w.write_all(text.as_bytes()))?;
+    }
+    if let Some(p) = &a.chart {
+        let colors = [
+            [70, 110, 200],
+            [60, 160, 90],
+            [220, 150, 40],
+            [200, 60, 70],
+            [120, 120, 130],
+        ];
+        let series: Vec<woven::chart::Series> = (0..5)
+            .map(|j| woven::chart::Series {
+                name: rows[0].2.rows[j].mode.to_uppercase(),
+                rgb: colors[j],
+                points: rows.iter().map(|(_, x, t)| (*x, t.rows[j].median_ms)).collect(),
+            })
+            .collect();
+        let x_label = match kind {
+            Sweep::Resolution => "PIXELS PER FRAME",
+            Sweep::Triangles => "TRIANGLES",
+            Sweep::Threads => "THREADS",
+        };
+        let png = woven::chart::lines(
+            &format!("FRAME TIME VS {}", what.to_uppercase()),
+            x_label,
+            "MS/FRAME",
+            &series,
+        )
+        .png();
+        woven::output::write_atomic(p, |w| w.write_all(&png))?;
+    }
     Ok(ExitCode::SUCCESS)
 }

@@ -51,8 +51,9 @@ use std::path::{Path, PathBuf};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Scene {
-    /// An OBJ path (relative to the scene file) or `builtin:NAME` (see [`crate::mesh::BUILTINS`]).
-    pub mesh: String,
+    /// An OBJ path (relative to the scene file) or `builtin:NAME[@RES]` (see
+    /// [`crate::mesh::BUILTINS`]), or a list of them drawn together.
+    pub mesh: MeshSource,
     pub mode: Mode,
     pub width: u32,
     pub height: u32,
@@ -69,6 +70,29 @@ pub struct Scene {
     /// The folder relative mesh paths are resolved against (the scene file's).
     #[serde(skip)]
     pub base_dir: PathBuf,
+}
+
+/// One mesh, or several drawn together as one (concatenated in the order given).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum MeshSource {
+    One(String),
+    Many(Vec<String>),
+}
+
+impl MeshSource {
+    pub fn sources(&self) -> Vec<&str> {
+        match self {
+            MeshSource::One(s) => vec![s.as_str()],
+            MeshSource::Many(v) => v.iter().map(String::as_str).collect(),
+        }
+    }
+}
+
+impl From<&str> for MeshSource {
+    fn from(s: &str) -> Self {
+        MeshSource::One(s.to_string())
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -149,7 +173,7 @@ impl Default for CameraDesc {
 impl Default for Scene {
     fn default() -> Self {
         Scene {
-            mesh: "builtin:drape".into(),
+            mesh: MeshSource::One("builtin:drape".into()),
             mode: Mode::Fabric,
             width: 1280,
             height: 720,
@@ -344,6 +368,19 @@ impl Scene {
             return bad("material.shininess", format!("must be in 0..=10000, got {s}"));
         }
         self.fabric.validate().or_else(|(key, msg)| bad(&key, msg))
+    }
+
+    /// Loads the scene's mesh (or meshes, concatenated), relative paths against the scene's folder.
+    pub fn load_mesh(&self) -> Result<crate::mesh::Mesh> {
+        let sources = self.mesh.sources();
+        if sources.is_empty() {
+            return Err(Error::invalid("scene key `mesh`", "names no mesh"));
+        }
+        let meshes = sources
+            .iter()
+            .map(|s| crate::mesh::Mesh::load(s, &self.base_dir))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(crate::mesh::Mesh::concat(meshes))
     }
 
     pub fn camera(&self) -> Camera {

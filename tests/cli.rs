@@ -341,3 +341,68 @@ fn missing_material_library_is_a_warning() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("warning") && err.contains("gone.mtl"), "{err}");
 }
+
+#[test]
+fn bench_inputs_and_outputs() {
+    fails(&[], &["bench", "--rounds", "0"], &["--rounds", "0"]);
+    fails(&[], &["bench", "--threads", ""], &["--threads", "no thread count"]);
+    fails(&[], &["bench", "--threads", "1,x"], &["--threads", "`x`"]);
+    fails(&[], &["bench", "--width", "0"], &["--width"]);
+    fails(
+        &[],
+        &["bench", "--rounds", "1", "--json", "no/dir/b.json"],
+        &["cannot write", "no/dir/b.json"],
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let out = woven(
+        dir.path(),
+        &[
+            "bench",
+            "--width",
+            "64",
+            "--height",
+            "36",
+            "--rounds",
+            "3",
+            "--warmup",
+            "0",
+            "--threads",
+            "1,2",
+        ]
+        .iter()
+        .chain(&["--json", "b.json", "--chart", "b.png", "--markdown", "b.md"])
+        .copied()
+        .collect::<Vec<_>>(),
+    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let table = String::from_utf8_lossy(&out.stdout);
+    for word in [
+        "gouraud",
+        "phong",
+        "aniso",
+        "fabric",
+        "raster-only",
+        "95% CI",
+        "paper",
+        "1.846",
+        "speed-up 1 → 2",
+    ] {
+        assert!(table.contains(word), "table lacks {word}:\n{table}");
+    }
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.path().join("b.json")).unwrap()).unwrap();
+    for key in ["cpu", "cores", "rustc", "profile", "git_commit"] {
+        assert!(json["machine"].get(key).is_some(), "machine.{key}");
+    }
+    assert_eq!(json["tables"].as_array().unwrap().len(), 2);
+    let rounds = json["tables"][0]["rounds"].as_array().unwrap();
+    assert_eq!(rounds.len(), 3);
+    // The order rotates from round to round.
+    assert_ne!(rounds[0]["order"], rounds[1]["order"]);
+    assert_eq!(json["tables"][0]["rows"][0]["ratio"], 1.0);
+    assert!(image::open(dir.path().join("b.png")).is_ok());
+    assert!(
+        std::fs::read_to_string(dir.path().join("b.md"))
+            .unwrap()
+            .contains("| fabric |")
+    );
+}

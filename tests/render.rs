@@ -140,7 +140,7 @@ fn default_scene_renders_and_fills_a_good_part_of_the_frame() {
         height: 180,
         ..Default::default()
     };
-    let mesh = Mesh::load(&s.mesh, Path::new(".")).unwrap();
+    let mesh = s.load_mesh().unwrap();
     let r = render(&s, &mesh, &RenderOptions::default()).unwrap();
     let frac = r.stats.pixels_shaded as f64 / (320.0 * 180.0);
     assert!(frac > 0.2 && frac < 0.95, "cloth covers {frac:.2} of the frame");

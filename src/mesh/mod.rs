@@ -142,8 +142,82 @@ impl Mesh {
         Ok(mesh)
     }
 
-    /// Loads `builtin:NAME` or an OBJ file (relative paths against `base`).
+    /// Several meshes as one: vertices and triangles appended in order.
+    pub fn concat(meshes: Vec<Mesh>) -> Mesh {
+        let mut it = meshes.into_iter();
+        let mut out = it.next().expect("at least one mesh");
+        for m in it {
+            let base = out.vertices.len() as u32;
+            out.name = format!("{} + {}", out.name, m.name);
+            out.vertices.extend(m.vertices);
+            out.triangles
+                .extend(m.triangles.into_iter().map(|t| t.map(|i| i + base)));
+            out.has_uv &= m.has_uv;
+            out.degenerate += m.degenerate;
+            out.warnings.extend(m.warnings);
+        }
+        out
+    }
+
+    /// Midpoint subdivision: every triangle into four, new vertices halfway along each edge
+    /// (attributes averaged), the surface unchanged. `woven bench --sweep triangles` uses it to
+    /// grow a mesh ×4 at a time.
+    pub fn subdivide(&self) -> Mesh {
+        let mut vertices = self.vertices.clone();
+        let mut mid = std::collections::HashMap::new();
+        let mut midpoint = |a: u32, b: u32, vertices: &mut Vec<Vertex>| -> u32 {
+            *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                let (p, q) = (vertices[a as usize], vertices[b as usize]);
+                vertices.push(Vertex {
+                    position: (p.position + q.position) * 0.5,
+                    normal: (p.normal + q.normal).normalize_or_zero(),
+                    uv: (p.uv + q.uv) * 0.5,
+                    tangent: ((p.tangent.truncate() + q.tangent.truncate()).normalize_or_zero()).extend(p.tangent.w),
+                });
+                vertices.len() as u32 - 1
+            })
+        };
+        let mut triangles = Vec::with_capacity(self.triangles.len() * 4);
+        for &[a, b, c] in &self.triangles {
+            let (ab, bc, ca) = (
+                midpoint(a, b, &mut vertices),
+                midpoint(b, c, &mut vertices),
+                midpoint(c, a, &mut vertices),
+            );
+            triangles.extend([[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]);
+        }
+        Mesh {
+            name: format!("{} (subdivided)", self.name),
+            vertices,
+            triangles,
+            has_uv: self.has_uv,
+            degenerate: 0,
+            warnings: Vec::new(),
+        }
+    }
+
+    /// Loads `builtin:NAME`, `builtin:NAME@RES` (a generator at another resolution) or an OBJ
+    /// file (relative paths against `base`).
     pub fn load(source: &str, base: &Path) -> Result<Mesh> {
+        if let Some(spec) = source.strip_prefix("builtin:")
+            && let Some((name, res)) = spec.split_once('@')
+        {
+            let what = format!("mesh `{source}`");
+            let kind = <procedural::Kind as clap::ValueEnum>::from_str(name, false).map_err(|_| {
+                Error::invalid(
+                    &what,
+                    "only generators take a resolution (swatch, sphere, cylinder, curtain, pillow, drape)",
+                )
+            })?;
+            let res: u32 = res
+                .parse()
+                .ok()
+                .filter(|r| (2..=1024).contains(r))
+                .ok_or_else(|| Error::invalid(&what, "the resolution after @ must be in 2..=1024"))?;
+            let mut m = procedural::generate(kind, res, drape::Support::Sphere, |_, _| {});
+            m.name = source.to_string();
+            return Ok(m);
+        }
         if let Some(name) = source.strip_prefix("builtin:") {
             return procedural::builtin(name).ok_or_else(|| {
                 Error::invalid(

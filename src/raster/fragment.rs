@@ -29,7 +29,20 @@ pub struct Fragment<'a> {
     pub front: bool,
 }
 
-impl Fragment<'_> {
+impl<'a> Fragment<'a> {
+    /// A fragment of lane `lane` of `quad`: what the rasterizer hands a shader. Public so that
+    /// benches and tests can run a shader on fragments of their own making.
+    pub fn new(quad: &'a Quad, lane: usize, x: i32, y: i32, depth: f32, front: bool) -> Fragment<'a> {
+        Fragment {
+            quad,
+            lane: lane & 3,
+            x,
+            y,
+            depth,
+            front,
+        }
+    }
+
     /// Varying `k` at this pixel.
     #[inline(always)]
     pub fn get(&self, k: usize) -> f32 {

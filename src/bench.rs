@@ -1,0 +1,371 @@
+//! `woven bench`: the paper's Table 1 on a CPU.
+//!
+//! Absolute times on a shared machine drift by tens of percent within minutes, so only ratios
+//! taken inside one round mean anything. Each round renders the four modes of Table 1 and the
+//! raster-only frame (shading switched off) in an order that rotates from round to round; each
+//! mode's ratio to Gouraud is taken within its round; the report gives per mode the median over
+//! rounds with a 95% bootstrap confidence interval of that median. Frame time is everything from
+//! the vertex stage to the finished 8-bit framebuffer (PNG encoding excluded), in a thread pool
+//! built once per thread count.
+
+use crate::mesh::Mesh;
+use crate::raster::{ClipVertex, Encoding, Fragment, RasterConfig, Shader};
+use crate::render::{self, RenderOptions};
+use crate::scene::Scene;
+use crate::shade::blinn_phong::{Gouraud, Phong};
+use crate::shade::fabric::{self as fab, FabricShader};
+use crate::shade::{Mode, Uniforms};
+use crate::{Error, Result};
+use glam::Vec3;
+use serde::Serialize;
+
+/// Table 1 of the paper: relative cost on a 2010 laptop GPU.
+pub const TABLE1: [(Mode, f64); 4] = [
+    (Mode::Gouraud, 1.0),
+    (Mode::Phong, 1.415),
+    (Mode::Aniso, 1.785),
+    (Mode::Fabric, 1.846),
+];
+
+/// Shading switched off: the same pipeline with a fragment that writes a constant, so that the
+/// difference to a mode is what its shading costs.
+pub struct Unshaded {
+    pub u: Uniforms,
+}
+
+impl Shader for Unshaded {
+    type Vertex = crate::mesh::Vertex;
+    const VARYINGS: usize = 0;
+    const ENCODING: Encoding = Encoding::Direct;
+    fn vertex(&self, v: &Self::Vertex) -> ClipVertex {
+        self.u.clip(v)
+    }
+    #[inline]
+    fn fragment(&self, _f: &Fragment<'_>) -> Vec3 {
+        Vec3::splat(0.5)
+    }
+    fn clear_color(&self) -> Vec3 {
+        Vec3::ZERO
+    }
+}
+
+/// What one round renders: the four modes and the raster-only frame.
+const JOBS: [&str; 5] = ["gouraud", "phong", "aniso", "fabric", "raster-only"];
+
+/// Renders frames of one scene in one thread pool.
+pub struct Runner<'a> {
+    scene: &'a Scene,
+    mesh: &'a Mesh,
+    cfg: RasterConfig,
+    pool: rayon::ThreadPool,
+    pub threads: usize,
+}
+
+impl<'a> Runner<'a> {
+    pub fn new(scene: &'a Scene, mesh: &'a Mesh, threads: usize) -> Result<Runner<'a>> {
+        let cfg = RasterConfig {
+            width: scene.width,
+            height: scene.height,
+            tile: 64,
+            cull: scene.cull,
+        };
+        cfg.validate().map_err(|m| Error::invalid("bench", m))?;
+        if !mesh.has_uv {
+            return Err(Error::input(
+                &mesh.name,
+                "has no texture coordinates, which the fabric modes need",
+            ));
+        }
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| Error::invalid("--threads", e))?;
+        let threads = pool.current_num_threads();
+        Ok(Runner {
+            scene,
+            mesh,
+            cfg,
+            pool,
+            threads,
+        })
+    }
+
+    /// Renders job `j` of [`JOBS`] once: (seconds, pixels shaded).
+    pub fn frame(&self, j: usize) -> (f64, u64) {
+        let u = Uniforms::new(self.scene);
+        let m = (&self.scene.material).into();
+        let model = crate::fabric::model::Model::new(&self.scene.fabric);
+        let opts = RenderOptions {
+            threads: self.threads,
+            tile: self.cfg.tile,
+            naive: false,
+        };
+        let (mesh, cfg) = (self.mesh, &self.cfg);
+        let r = self.pool.install(|| match j {
+            0 => render::run(&Gouraud { u, m }, mesh, cfg, &opts),
+            1 => render::run(&Phong { u, m }, mesh, cfg, &opts),
+            2 => render::run(&FabricShader::<{ fab::ANISO }> { u, model }, mesh, cfg, &opts),
+            3 => render::run(&FabricShader::<{ fab::FULL }> { u, model }, mesh, cfg, &opts),
+            _ => render::run(&Unshaded { u }, mesh, cfg, &opts),
+        });
+        (r.seconds, r.stats.pixels_shaded)
+    }
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Round {
+    /// The order the jobs ran in.
+    pub order: Vec<&'static str>,
+    /// Milliseconds per job, in [`JOBS`] order.
+    pub ms: [f64; 5],
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct ModeRow {
+    pub mode: &'static str,
+    pub median_ms: f64,
+    /// Median over rounds of (this mode / Gouraud in the same round).
+    pub ratio: f64,
+    /// 95% bootstrap confidence interval of that median.
+    pub ratio_ci95: [f64; 2],
+    /// Table 1's figure (none for raster-only).
+    pub paper: Option<f64>,
+    pub pixels_shaded: u64,
+    pub ns_per_shaded_pixel: f64,
+    pub mpixels_per_s: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct ThreadTable {
+    pub threads: usize,
+    pub rows: Vec<ModeRow>,
+    pub rounds: Vec<Round>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Machine {
+    pub cpu: String,
+    pub cores: usize,
+    pub rustc: &'static str,
+    pub profile: &'static str,
+    pub git_commit: &'static str,
+    pub os: &'static str,
+    pub arch: &'static str,
+}
+
+impl Machine {
+    pub fn here() -> Machine {
+        let cpu = std::fs::read_to_string("/proc/cpuinfo")
+            .ok()
+            .and_then(|s| {
+                s.lines()
+                    .find(|l| l.starts_with("model name"))
+                    .and_then(|l| l.split(':').nth(1))
+                    .map(|s| s.trim().to_string())
+            })
+            .unwrap_or_else(|| "unknown".into());
+        Machine {
+            cpu,
+            cores: std::thread::available_parallelism().map_or(1, |n| n.get()),
+            rustc: env!("WOVEN_RUSTC"),
+            profile: if cfg!(debug_assertions) { "debug" } else { "release" },
+            git_commit: env!("WOVEN_GIT_COMMIT"),
+            os: std::env::consts::OS,
+            arch: std::env::consts::ARCH,
+        }
+    }
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Report {
+    pub machine: Machine,
+    pub scene: String,
+    pub mesh: String,
+    pub width: u32,
+    pub height: u32,
+    pub triangles: usize,
+    pub rounds: usize,
+    pub warmup: usize,
+    pub tables: Vec<ThreadTable>,
+}
+
+/// The median of a non-empty slice.
+pub fn median(v: &[f64]) -> f64 {
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    let n = s.len();
+    if n % 2 == 1 {
+        s[n / 2]
+    } else {
+        0.5 * (s[n / 2 - 1] + s[n / 2])
+    }
+}
+
+/// 95% percentile-bootstrap interval of the median (2000 resamples, a fixed-seed generator so
+/// the same rounds give the same interval).
+pub fn bootstrap_ci(v: &[f64]) -> [f64; 2] {
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    let mut medians: Vec<f64> = (0..2000)
+        .map(|_| {
+            let sample: Vec<f64> = (0..v.len()).map(|_| v[(next() % v.len() as u64) as usize]).collect();
+            median(&sample)
+        })
+        .collect();
+    medians.sort_by(f64::total_cmp);
+    [medians[50], medians[1949]]
+}
+
+/// Runs `warmup` then `rounds` rounds at one thread count; `tick` after every frame.
+pub fn table(r: &Runner<'_>, rounds: usize, warmup: usize, mut tick: impl FnMut()) -> ThreadTable {
+    for k in 0..warmup {
+        for j in 0..JOBS.len() {
+            r.frame((j + k) % JOBS.len());
+            tick();
+        }
+    }
+    let mut all = Vec::with_capacity(rounds);
+    let mut shaded = [0u64; 5];
+    for k in 0..rounds {
+        let mut ms = [0.0; 5];
+        let mut order = Vec::with_capacity(JOBS.len());
+        for step in 0..JOBS.len() {
+            let j = (step + k) % JOBS.len();
+            let (s, px) = r.frame(j);
+            ms[j] = s * 1e3;
+            shaded[j] = px;
+            order.push(JOBS[j]);
+            tick();
+        }
+        all.push(Round { order, ms });
+    }
+    let pixels = (r.cfg.width * r.cfg.height) as f64;
+    let rows = (0..JOBS.len())
+        .map(|j| {
+            let times: Vec<f64> = all.iter().map(|x| x.ms[j]).collect();
+            let ratios: Vec<f64> = all.iter().map(|x| x.ms[j] / x.ms[0]).collect();
+            let med = median(&times);
+            ModeRow {
+                mode: JOBS[j],
+                median_ms: med,
+                ratio: median(&ratios),
+                ratio_ci95: bootstrap_ci(&ratios),
+                paper: TABLE1.get(j).map(|t| t.1),
+                pixels_shaded: shaded[j],
+                ns_per_shaded_pixel: med * 1e6 / shaded[j].max(1) as f64,
+                mpixels_per_s: pixels / (med * 1e-3) / 1e6,
+            }
+        })
+        .collect();
+    ThreadTable {
+        threads: r.threads,
+        rows,
+        rounds: all,
+    }
+}
+
+/// A plain-text table.
+pub fn format_table(t: &ThreadTable, header: &str) -> String {
+    let mut s = format!(
+        "{header}, {} thread{}\n",
+        t.threads,
+        if t.threads == 1 { "" } else { "s" }
+    );
+    s += "mode          ms/frame   ratio   95% CI            paper   ns/shaded px   Mpixel/s\n";
+    for r in &t.rows {
+        let paper = r.paper.map_or("     -".to_string(), |p| format!("{p:6.3}"));
+        s += &format!(
+            "{:<12} {:9.2}   {:5.3}   [{:5.3}, {:5.3}]    {}   {:12.1}   {:8.1}\n",
+            r.mode,
+            r.median_ms,
+            r.ratio,
+            r.ratio_ci95[0],
+            r.ratio_ci95[1],
+            paper,
+            r.ns_per_shaded_pixel,
+            r.mpixels_per_s
+        );
+    }
+    s
+}
+
+/// The same table in Markdown.
+pub fn markdown_table(t: &ThreadTable) -> String {
+    let mut s = format!("**{} thread{}**\n\n", t.threads, if t.threads == 1 { "" } else { "s" });
+    s += "| mode | ms/frame | ratio to Gouraud | 95% CI | paper (Table 1) | ns/shaded pixel | Mpixel/s |\n";
+    s += "|---|---:|---:|---:|---:|---:|---:|\n";
+    for r in &t.rows {
+        let paper = r.paper.map_or("–".to_string(), |p| format!("{p:.3}"));
+        s += &format!(
+            "| {} | {:.2} | {:.3} | [{:.3}, {:.3}] | {} | {:.1} | {:.1} |\n",
+            r.mode,
+            r.median_ms,
+            r.ratio,
+            r.ratio_ci95[0],
+            r.ratio_ci95[1],
+            paper,
+            r.ns_per_shaded_pixel,
+            r.mpixels_per_s
+        );
+    }
+    s
+}
+
+/// Speed-up from the first table's thread count to the last's, per job.
+pub fn speedups(tables: &[ThreadTable]) -> Option<String> {
+    let (a, b) = (tables.first()?, tables.last()?);
+    if a.threads == b.threads {
+        return None;
+    }
+    let parts: Vec<String> = a
+        .rows
+        .iter()
+        .zip(&b.rows)
+        .map(|(x, y)| format!("{} {:.2}×", x.mode, x.median_ms / y.median_ms))
+        .collect();
+    Some(format!(
+        "speed-up {} → {} threads: {}",
+        a.threads,
+        b.threads,
+        parts.join(", ")
+    ))
+}
+
+/// The chart: woven's ratios (with their intervals) beside the paper's, one group per mode.
+pub fn chart(t: &ThreadTable) -> Vec<u8> {
+    let groups: Vec<crate::chart::BarGroup> = t.rows[..4]
+        .iter()
+        .map(|r| crate::chart::BarGroup {
+            label: r.mode.to_uppercase(),
+            bars: vec![
+                crate::chart::Bar {
+                    value: r.ratio,
+                    ci: Some((r.ratio_ci95[0], r.ratio_ci95[1])),
+                    rgb: [200, 60, 70],
+                },
+                crate::chart::Bar {
+                    value: r.paper.unwrap_or(1.0),
+                    ci: None,
+                    rgb: [120, 130, 150],
+                },
+            ],
+        })
+        .collect();
+    let title = format!(
+        "COST RELATIVE TO GOURAUD, {} THREAD{}",
+        t.threads,
+        if t.threads == 1 { "" } else { "S" }
+    );
+    crate::chart::bars(
+        &title,
+        &groups,
+        &[("WOVEN (95% CI)", [200, 60, 70]), ("PAPER TABLE 1", [120, 130, 150])],
+        "RATIO",
+    )
+    .png()
+}
