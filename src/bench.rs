@@ -112,6 +112,81 @@ impl<'a> Runner<'a> {
     }
 }
 
+/// Where one frame's time goes, stage by stage (medians of `n` runs, milliseconds).
+#[derive(Clone, Debug, Serialize)]
+pub struct Stages {
+    pub mode: &'static str,
+    pub vertex: f64,
+    pub clip_setup: f64,
+    pub bin: f64,
+    /// Coverage, depth test, interpolation, shading and the 8-bit resolve, tile by tile.
+    pub tiles: f64,
+}
+
+fn stages_of<S: Shader<Vertex = crate::mesh::Vertex>>(
+    r: &Runner<'_>,
+    mode: &'static str,
+    shader: &S,
+    n: usize,
+) -> Stages {
+    use crate::raster::{bin, setup, tile, vertex};
+    use std::time::Instant;
+    let mut t = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
+    r.pool.install(|| {
+        for _ in 0..n {
+            let s0 = Instant::now();
+            let clip = vertex::run(shader, &r.mesh.vertices);
+            let s1 = Instant::now();
+            let (tris, _) = setup::run::<S>(&clip, &r.mesh.triangles, &r.cfg);
+            let s2 = Instant::now();
+            let bins = bin::bin(&tris, &r.cfg);
+            let s3 = Instant::now();
+            std::hint::black_box(tile::render(shader, &tris, &bins, &r.cfg));
+            let s4 = Instant::now();
+            for (k, (a, b)) in [(s0, s1), (s1, s2), (s2, s3), (s3, s4)].into_iter().enumerate() {
+                t[k].push((b - a).as_secs_f64() * 1e3);
+            }
+        }
+    });
+    Stages {
+        mode,
+        vertex: median(&t[0]),
+        clip_setup: median(&t[1]),
+        bin: median(&t[2]),
+        tiles: median(&t[3]),
+    }
+}
+
+impl Runner<'_> {
+    /// The stage breakdown of the raster-only, Gouraud and fabric frames.
+    pub fn stages(&self, n: usize) -> Vec<Stages> {
+        let u = Uniforms::new(self.scene);
+        let m = (&self.scene.material).into();
+        let model = crate::fabric::model::Model::new(&self.scene.fabric);
+        vec![
+            stages_of(self, "raster-only", &Unshaded { u: u.clone() }, n),
+            stages_of(self, "gouraud", &Gouraud { u: u.clone(), m }, n),
+            stages_of(self, "phong", &Phong { u: u.clone(), m }, n),
+            stages_of(self, "fabric", &FabricShader::<{ fab::FULL }> { u, model }, n),
+        ]
+    }
+}
+
+/// The stage breakdown as text.
+pub fn format_stages(st: &[Stages], threads: usize) -> String {
+    let mut s = format!(
+        "where the time goes ({threads} thread{}), ms: vertex | clip+setup | bin | tiles\n",
+        if threads == 1 { "" } else { "s" }
+    );
+    for x in st {
+        s += &format!(
+            "  {:<12} {:6.2} | {:6.2} | {:6.2} | {:6.2}\n",
+            x.mode, x.vertex, x.clip_setup, x.bin, x.tiles
+        );
+    }
+    s
+}
+
 #[derive(Clone, Debug, Serialize)]
 pub struct Round {
     /// The order the jobs ran in.
@@ -139,6 +214,7 @@ pub struct ModeRow {
 pub struct ThreadTable {
     pub threads: usize,
     pub rows: Vec<ModeRow>,
+    pub stages: Vec<Stages>,
     pub rounds: Vec<Round>,
 }
 
@@ -265,6 +341,7 @@ pub fn table(r: &Runner<'_>, rounds: usize, warmup: usize, mut tick: impl FnMut(
     ThreadTable {
         threads: r.threads,
         rows,
+        stages: r.stages(5),
         rounds: all,
     }
 }

@@ -606,6 +606,7 @@ fn cmd_bench(a: BenchArgs) -> Result<ExitCode> {
     );
     for t in &tables {
         println!("{}", bench::format_table(t, &header));
+        println!("{}", bench::format_stages(&t.stages, t.threads));
     }
     let speedup = bench::speedups(&tables);
     if let Some(s) = &speedup {
@@ -639,7 +640,7 @@ fn cmd_bench(a: BenchArgs) -> Result<ExitCode> {
         );
         for t in &report.tables {
             md += &bench::markdown_table(t);
-            md += "\n";
+            md += &format!("\n```\n{}```\n\n", bench::format_stages(&t.stages, t.threads));
         }
         if let Some(s) = &speedup {
             md += &format!("{s}\n");
