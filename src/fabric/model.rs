@@ -46,6 +46,8 @@ pub struct Point {
     /// Yarn colour with its thread noise (or the gap albedo).
     pub color: Vec3,
     pub band: Band,
+    /// Evaluated as the proposed method (else as `aniso`): decides the far field too.
+    pub full: bool,
 }
 
 impl Model {
@@ -105,6 +107,7 @@ impl Model {
                 ao: 1.0,
                 color: self.gap_albedo,
                 band,
+                full,
             };
         }
         let color = if warp { self.warp_color } else { self.weft_color };
@@ -116,6 +119,7 @@ impl Model {
                 ao: 1.0,
                 color,
                 band,
+                full,
             };
         }
         // Eq. 3 with the band's fading, the clamp, and the variance the fading removed moved
@@ -151,17 +155,18 @@ impl Model {
             ao,
             color: color * k,
             band,
+            full,
         }
     }
 
     /// `f(k1, k2)` at a point (tangent-space unit directions, N = z).
     #[inline]
-    pub fn brdf(&self, p: &Point, k1: Vec3, k2: Vec3, full: bool) -> Vec3 {
+    pub fn brdf(&self, p: &Point, k1: Vec3, k2: Vec3) -> Vec3 {
         let near = self.eval(p.sample.yarn, p.color, p.lobe, p.d, p.ao, k1, k2);
         if p.band.mix <= 0.0 {
             return near;
         }
-        near * (1.0 - p.band.mix) + self.far(k1, k2, full) * p.band.mix
+        near * (1.0 - p.band.mix) + self.far(k1, k2, p.full) * p.band.mix
     }
 
     #[inline]
@@ -196,8 +201,8 @@ impl Model {
             + self.eval(Yarn::Gap, self.gap_albedo, weft, (0.0, 0.0), 1.0, k1, k2) * fg
     }
 
-    /// The mean diffuse colour of the cloth (for ambient light).
-    pub fn mean_color(&self, p: &Point) -> Vec3 {
+    /// What the point reflects of uniform ambient light: its colour, occluded (Fig. 6).
+    pub fn ambient_reflectance(&self, p: &Point) -> Vec3 {
         p.color * p.ao
     }
 }

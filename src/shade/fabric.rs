@@ -73,12 +73,12 @@ impl<const LOOK: u8> FabricShader<LOOK> {
         let frame = Frame::at(f);
         let pos = f.vec3(P);
         let k2 = frame.local((self.u.eye - pos).normalize_or_zero());
-        let mut c = self.u.ambient * self.model.mean_color(pt);
+        let mut c = self.u.ambient * self.model.ambient_reflectance(pt);
         for l in &self.u.lights {
             let (dir, e) = self.u.incident(l, pos);
             let k1 = frame.local(dir);
             if k1.z > 0.0 {
-                c += self.model.brdf(pt, k1, k2, Self::FULL_MODEL) * (e * k1.z);
+                c += self.model.brdf(pt, k1, k2) * (e * k1.z);
             }
         }
         c
