@@ -11,8 +11,13 @@
 //! * values below `T_1` (including negatives, NaN and −∞) give 0, values at or above `T_255`
 //!   (including +∞) give 255.
 //!
-//! The table lookup is a branch-free binary search over the 256 thresholds. Debug views, whose
-//! values are already display values, use [`encode_direct`] instead.
+//! Evaluating that rule fast, and still exactly: the top 16 bits of a positive f32 below 1 (its
+//! exponent and 7 mantissa bits) pick one of 16,256 buckets, each a range of floats 0.8% wide;
+//! a table gives the code at the bucket's first float, and since no bucket holds more than two
+//! thresholds (checked when the table is built), two comparisons finish the count. The plain
+//! binary search over the thresholds, [`encode_channel_reference`], is the definition the fast
+//! path is tested against. Debug views, whose values are already display values, use
+//! [`encode_direct`] instead.
 
 use std::sync::OnceLock;
 
@@ -48,9 +53,58 @@ fn thresholds() -> &'static [f32; 256] {
     })
 }
 
+/// Buckets: positive floats below 1.0 have `bits >> 16` below this.
+const BUCKETS: usize = (0x3f80_0000u32 >> 16) as usize;
+
+/// The thresholds and, per bucket, the code of the bucket's first float.
+struct Tables {
+    t: [f32; 256],
+    first: Vec<u8>,
+}
+
+fn tables() -> &'static Tables {
+    static TABLES: OnceLock<Tables> = OnceLock::new();
+    TABLES.get_or_init(|| {
+        let t = *thresholds();
+        let first: Vec<u8> = (0..BUCKETS)
+            .map(|b| encode_with(&t, f32::from_bits((b as u32) << 16)))
+            .collect();
+        for b in 0..BUCKETS {
+            let last = f32::from_bits(((b as u32) << 16) | 0xffff);
+            assert!(
+                encode_with(&t, last) - first[b] <= 2,
+                "bucket {b} holds more than two thresholds"
+            );
+        }
+        Tables { t, first }
+    })
+}
+
 /// The 8-bit sRGB code of one linear channel value (see the module docs for the exact rule).
 #[inline]
 pub fn encode_channel(c: f32) -> u8 {
+    encode_fast(tables(), c)
+}
+
+#[inline]
+fn encode_fast(tab: &Tables, c: f32) -> u8 {
+    // `!(c > 0)` also sends NaN to 0.
+    if !(c > 0.0) {
+        return 0;
+    }
+    if c >= 1.0 {
+        return 255;
+    }
+    let k = tab.first[(c.to_bits() >> 16) as usize];
+    // At most two thresholds follow within the bucket; `k + 1 ≤ 255` whenever one exists,
+    // since T_255 < 1. Clamping the index keeps the lookups in range for k = 255.
+    let next = |i: u8| tab.t[(i as usize + 1).min(255)];
+    let k = k + ((c >= next(k)) & (k < 255)) as u8;
+    k + ((c >= next(k)) & (k < 255)) as u8
+}
+
+/// The definition: the number of thresholds `≤ c`, by binary search.
+pub fn encode_channel_reference(c: f32) -> u8 {
     encode_with(thresholds(), c)
 }
 
@@ -71,8 +125,8 @@ fn encode_with(t: &[f32; 256], c: f32) -> u8 {
 /// Encodes a linear RGB triple.
 #[inline]
 pub fn encode_rgb(rgb: [f32; 3]) -> [u8; 3] {
-    let t = thresholds();
-    [encode_with(t, rgb[0]), encode_with(t, rgb[1]), encode_with(t, rgb[2])]
+    let t = tables();
+    [encode_fast(t, rgb[0]), encode_fast(t, rgb[1]), encode_fast(t, rgb[2])]
 }
 
 /// The 8-bit code of a value that is already display-referred (debug views):
@@ -105,6 +159,35 @@ mod tests {
             }
             let want = (exact + 0.5).floor().clamp(0.0, 255.0) as u8;
             assert_eq!(encode_channel(c as f32), want, "c = {c}");
+        }
+    }
+
+    #[test]
+    fn fast_path_equals_the_definition() {
+        // Every float within 4 ulps of every threshold, where a mistake would show first...
+        for &t in thresholds().iter().skip(1) {
+            for d in -4i32..=4 {
+                let c = f32::from_bits((t.to_bits() as i32 + d) as u32);
+                assert_eq!(encode_channel(c), encode_channel_reference(c), "c = {c:e}");
+            }
+        }
+        // ...and a dense sweep over the bit patterns of [0, 1.5], and their negatives.
+        let mut bits = 0u32;
+        while bits < 1.5f32.to_bits() {
+            let c = f32::from_bits(bits);
+            assert_eq!(encode_channel(c), encode_channel_reference(c), "c = {c:e}");
+            assert_eq!(encode_channel(-c), 0);
+            bits += 97;
+        }
+        for c in [
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::MIN_POSITIVE,
+            1.0,
+            0.99999994,
+        ] {
+            assert_eq!(encode_channel(c), encode_channel_reference(c), "c = {c:e}");
         }
     }
 
