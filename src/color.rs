@@ -69,12 +69,9 @@ fn tables() -> &'static Tables {
         let first: Vec<u8> = (0..BUCKETS)
             .map(|b| encode_with(&t, f32::from_bits((b as u32) << 16)))
             .collect();
-        for b in 0..BUCKETS {
+        for (b, &code) in first.iter().enumerate() {
             let last = f32::from_bits(((b as u32) << 16) | 0xffff);
-            assert!(
-                encode_with(&t, last) - first[b] <= 2,
-                "bucket {b} holds more than two thresholds"
-            );
+            assert!(encode_with(&t, last) - code <= 2, "bucket {b} holds more than two thresholds");
         }
         Tables { t, first }
     })
@@ -88,8 +85,8 @@ pub fn encode_channel(c: f32) -> u8 {
 
 #[inline]
 fn encode_fast(tab: &Tables, c: f32) -> u8 {
-    // `!(c > 0)` also sends NaN to 0.
-    if !(c > 0.0) {
+    // NaN fails `c > 0` and goes to 0 with the negatives.
+    if c.is_nan() || c <= 0.0 {
         return 0;
     }
     if c >= 1.0 {
