@@ -58,6 +58,7 @@ pub struct Runner<'a> {
     mesh: &'a Mesh,
     cfg: RasterConfig,
     pool: rayon::ThreadPool,
+    pipeline: crate::raster::Pipeline,
     pub threads: usize,
 }
 
@@ -86,12 +87,13 @@ impl<'a> Runner<'a> {
             mesh,
             cfg,
             pool,
+            pipeline: crate::raster::Pipeline::default(),
             threads,
         })
     }
 
-    /// Renders job `j` of [`JOBS`] once: (seconds, pixels shaded).
-    pub fn frame(&self, j: usize) -> (f64, u64) {
+    /// Renders job `j` of [`JOBS`] once: (seconds, pixels shaded, stage milliseconds).
+    pub fn frame(&mut self, j: usize) -> (f64, u64, [f64; 4]) {
         let u = Uniforms::new(self.scene);
         let m = (&self.scene.material).into();
         let model = crate::fabric::model::Model::new(&self.scene.fabric);
@@ -100,19 +102,25 @@ impl<'a> Runner<'a> {
             tile: self.cfg.tile,
             naive: false,
         };
-        let (mesh, cfg) = (self.mesh, &self.cfg);
+        let (mesh, cfg, p) = (self.mesh, &self.cfg, &mut self.pipeline);
         let r = self.pool.install(|| match j {
-            0 => render::run(&Gouraud { u, m }, mesh, cfg, &opts),
-            1 => render::run(&Phong { u, m }, mesh, cfg, &opts),
-            2 => render::run(&FabricShader::<{ fab::ANISO }> { u, model }, mesh, cfg, &opts),
-            3 => render::run(&FabricShader::<{ fab::FULL }> { u, model }, mesh, cfg, &opts),
-            _ => render::run(&Unshaded { u }, mesh, cfg, &opts),
+            0 => render::run_with(p, &Gouraud { u, m }, mesh, cfg, &opts),
+            1 => render::run_with(p, &Phong { u, m }, mesh, cfg, &opts),
+            2 => render::run_with(p, &FabricShader::<{ fab::ANISO }> { u, model }, mesh, cfg, &opts),
+            3 => render::run_with(p, &FabricShader::<{ fab::FULL }> { u, model }, mesh, cfg, &opts),
+            _ => render::run_with(p, &Unshaded { u }, mesh, cfg, &opts),
         });
-        (r.seconds, r.stats.pixels_shaded)
+        let t = &self.pipeline.times;
+        let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
+        (
+            r.seconds,
+            r.stats.pixels_shaded,
+            [ms(t.vertex), ms(t.clip_setup), ms(t.bin), ms(t.tiles)],
+        )
     }
 }
 
-/// Where one frame's time goes, stage by stage (medians of `n` runs, milliseconds).
+/// Where a job's frame time goes, stage by stage: medians over the measured rounds, in ms.
 #[derive(Clone, Debug, Serialize)]
 pub struct Stages {
     pub mode: &'static str,
@@ -121,55 +129,6 @@ pub struct Stages {
     pub bin: f64,
     /// Coverage, depth test, interpolation, shading and the 8-bit resolve, tile by tile.
     pub tiles: f64,
-}
-
-fn stages_of<S: Shader<Vertex = crate::mesh::Vertex>>(
-    r: &Runner<'_>,
-    mode: &'static str,
-    shader: &S,
-    n: usize,
-) -> Stages {
-    use crate::raster::{bin, setup, tile, vertex};
-    use std::time::Instant;
-    let mut t = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
-    r.pool.install(|| {
-        for _ in 0..n {
-            let s0 = Instant::now();
-            let clip = vertex::run(shader, &r.mesh.vertices);
-            let s1 = Instant::now();
-            let (tris, _) = setup::run::<S>(&clip, &r.mesh.triangles, &r.cfg);
-            let s2 = Instant::now();
-            let bins = bin::bin(&tris, &r.cfg);
-            let s3 = Instant::now();
-            std::hint::black_box(tile::render(shader, &tris, &bins, &r.cfg));
-            let s4 = Instant::now();
-            for (k, (a, b)) in [(s0, s1), (s1, s2), (s2, s3), (s3, s4)].into_iter().enumerate() {
-                t[k].push((b - a).as_secs_f64() * 1e3);
-            }
-        }
-    });
-    Stages {
-        mode,
-        vertex: median(&t[0]),
-        clip_setup: median(&t[1]),
-        bin: median(&t[2]),
-        tiles: median(&t[3]),
-    }
-}
-
-impl Runner<'_> {
-    /// The stage breakdown of the raster-only, Gouraud and fabric frames.
-    pub fn stages(&self, n: usize) -> Vec<Stages> {
-        let u = Uniforms::new(self.scene);
-        let m = (&self.scene.material).into();
-        let model = crate::fabric::model::Model::new(&self.scene.fabric);
-        vec![
-            stages_of(self, "raster-only", &Unshaded { u: u.clone() }, n),
-            stages_of(self, "gouraud", &Gouraud { u: u.clone(), m }, n),
-            stages_of(self, "phong", &Phong { u: u.clone(), m }, n),
-            stages_of(self, "fabric", &FabricShader::<{ fab::FULL }> { u, model }, n),
-        ]
-    }
 }
 
 /// The stage breakdown as text.
@@ -193,6 +152,8 @@ pub struct Round {
     pub order: Vec<&'static str>,
     /// Milliseconds per job, in [`JOBS`] order.
     pub ms: [f64; 5],
+    /// Per job: vertex, clip+setup, bin and tile milliseconds.
+    pub stage_ms: [[f64; 4]; 5],
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -298,7 +259,7 @@ pub fn bootstrap_ci(v: &[f64]) -> [f64; 2] {
 }
 
 /// Runs `warmup` then `rounds` rounds at one thread count; `tick` after every frame.
-pub fn table(r: &Runner<'_>, rounds: usize, warmup: usize, mut tick: impl FnMut()) -> ThreadTable {
+pub fn table(r: &mut Runner<'_>, rounds: usize, warmup: usize, mut tick: impl FnMut()) -> ThreadTable {
     for k in 0..warmup {
         for j in 0..JOBS.len() {
             r.frame((j + k) % JOBS.len());
@@ -309,16 +270,18 @@ pub fn table(r: &Runner<'_>, rounds: usize, warmup: usize, mut tick: impl FnMut(
     let mut shaded = [0u64; 5];
     for k in 0..rounds {
         let mut ms = [0.0; 5];
+        let mut stage_ms = [[0.0; 4]; 5];
         let mut order = Vec::with_capacity(JOBS.len());
         for step in 0..JOBS.len() {
             let j = (step + k) % JOBS.len();
-            let (s, px) = r.frame(j);
+            let (s, px, st) = r.frame(j);
             ms[j] = s * 1e3;
+            stage_ms[j] = st;
             shaded[j] = px;
             order.push(JOBS[j]);
             tick();
         }
-        all.push(Round { order, ms });
+        all.push(Round { order, ms, stage_ms });
     }
     let pixels = (r.cfg.width * r.cfg.height) as f64;
     let rows = (0..JOBS.len())
@@ -341,7 +304,18 @@ pub fn table(r: &Runner<'_>, rounds: usize, warmup: usize, mut tick: impl FnMut(
     ThreadTable {
         threads: r.threads,
         rows,
-        stages: r.stages(5),
+        stages: (0..JOBS.len())
+            .map(|j| {
+                let stage = |k: usize| median(&all.iter().map(|x| x.stage_ms[j][k]).collect::<Vec<_>>());
+                Stages {
+                    mode: JOBS[j],
+                    vertex: stage(0),
+                    clip_setup: stage(1),
+                    bin: stage(2),
+                    tiles: stage(3),
+                }
+            })
+            .collect(),
         rounds: all,
     }
 }

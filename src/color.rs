@@ -71,7 +71,10 @@ fn tables() -> &'static Tables {
             .collect();
         for (b, &code) in first.iter().enumerate() {
             let last = f32::from_bits(((b as u32) << 16) | 0xffff);
-            assert!(encode_with(&t, last) - code <= 2, "bucket {b} holds more than two thresholds");
+            assert!(
+                encode_with(&t, last) - code <= 2,
+                "bucket {b} holds more than two thresholds"
+            );
         }
         Tables { t, first }
     })

@@ -591,9 +591,9 @@ fn cmd_bench(a: BenchArgs) -> Result<ExitCode> {
     let bar = progress_bar(frames, "bench");
     let mut tables = Vec::new();
     for &t in &threads {
-        let runner = Runner::new(&scene, &mesh, t)?;
+        let mut runner = Runner::new(&scene, &mesh, t)?;
         bar.set_message(format!("{} threads", runner.threads));
-        tables.push(bench::table(&runner, a.rounds, a.warmup, || bar.inc(1)));
+        tables.push(bench::table(&mut runner, a.rounds, a.warmup, || bar.inc(1)));
     }
     bar.finish_and_clear();
     let header = format!(
@@ -706,11 +706,11 @@ fn bench_sweep(
     let mut rows = Vec::new();
     for (label, x, s, m, t) in &points {
         bar.set_message(label.clone());
-        let runner = Runner::new(s, m, *t)?;
+        let mut runner = Runner::new(s, m, *t)?;
         rows.push((
             label.clone(),
             *x,
-            bench::table(&runner, a.rounds, a.warmup, || bar.inc(1)),
+            bench::table(&mut runner, a.rounds, a.warmup, || bar.inc(1)),
         ));
     }
     bar.finish_and_clear();

@@ -98,11 +98,22 @@ pub fn run<S: Shader<Vertex = crate::mesh::Vertex>>(
     cfg: &RasterConfig,
     opts: &RenderOptions,
 ) -> Rendered {
+    run_with(&mut raster::Pipeline::default(), shader, mesh, cfg, opts)
+}
+
+/// [`run`] with a [`raster::Pipeline`] that keeps its buffers from frame to frame.
+pub fn run_with<S: Shader<Vertex = crate::mesh::Vertex>>(
+    pipeline: &mut raster::Pipeline,
+    shader: &S,
+    mesh: &Mesh,
+    cfg: &RasterConfig,
+    opts: &RenderOptions,
+) -> Rendered {
     let start = Instant::now();
     let (image, stats) = if opts.naive {
         raster::naive::draw(shader, &mesh.vertices, &mesh.triangles, cfg)
     } else {
-        raster::draw(shader, &mesh.vertices, &mesh.triangles, cfg)
+        pipeline.draw(shader, &mesh.vertices, &mesh.triangles, cfg)
     };
     Rendered {
         image,

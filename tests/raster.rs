@@ -345,3 +345,30 @@ fn facing_and_culling() {
     assert_eq!(drawn(Cull::Front, [0, 2, 1]), 1);
     assert_eq!(drawn(Cull::None, [0, 2, 1]), 1);
 }
+
+#[test]
+fn a_reused_pipeline_draws_what_a_fresh_one_draws() {
+    // Alternate frame sizes, tile sizes and meshes through one Pipeline: its kept buffers
+    // (clip vertices, triangle chunks, tile lists) must never leak into the next frame.
+    let big: Vec<Px> = (0..40)
+        .map(|k| px(snap(3.0 + (k * 7 % 50) as f32), snap(2.0 + (k * 13 % 45) as f32)))
+        .collect();
+    let big_tris: Vec<[u32; 3]> = (0..38u32).map(|k| [k, k + 1, k + 2]).collect();
+    let small = [px(1.0, 1.0), px(30.5, 4.0), px(9.0, 28.25)];
+    let mut p = raster::Pipeline::default();
+    for round in 0..3 {
+        for (verts, tris, w, h, tile) in [
+            (&big[..], &big_tris[..], 64u32, 48u32, 16u32),
+            (&small[..], &[[0, 1, 2]][..], 32, 32, 8),
+        ] {
+            let s = Count {
+                w: w as f32,
+                h: h as f32,
+            };
+            let (fresh, fs) = raster::draw(&s, verts, tris, &cfg(w, h, tile));
+            let (reused, rs) = p.draw(&s, verts, tris, &cfg(w, h, tile));
+            assert_eq!(fresh, reused, "round {round}, {w}x{h}");
+            assert_eq!(fs, rs);
+        }
+    }
+}

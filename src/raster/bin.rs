@@ -50,9 +50,27 @@ impl Bins {
 
 /// Bins the set-up triangles by bounding box.
 pub fn bin(tris: &[Triangle], cfg: &RasterConfig) -> Bins {
+    let mut bins = Bins {
+        tiles_x: 0,
+        tiles_y: 0,
+        tile: cfg.tile,
+        width: cfg.width,
+        height: cfg.height,
+        lists: Vec::new(),
+    };
+    bin_into(tris, cfg, &mut bins);
+    bins
+}
+
+/// [`bin`] into lists kept from frame to frame.
+pub fn bin_into(tris: &[Triangle], cfg: &RasterConfig, bins: &mut Bins) {
     let tiles_x = cfg.width.div_ceil(cfg.tile);
     let tiles_y = cfg.height.div_ceil(cfg.tile);
-    let mut lists = vec![Vec::new(); (tiles_x * tiles_y) as usize];
+    bins.lists.resize_with((tiles_x * tiles_y) as usize, Vec::new);
+    for l in &mut bins.lists {
+        l.clear();
+    }
+    let lists = &mut bins.lists;
     let t = cfg.tile as i32;
     for (i, tri) in tris.iter().enumerate() {
         for ty in tri.y0 / t..=tri.y1 / t {
@@ -61,12 +79,9 @@ pub fn bin(tris: &[Triangle], cfg: &RasterConfig) -> Bins {
             }
         }
     }
-    Bins {
-        tiles_x,
-        tiles_y,
-        tile: cfg.tile,
-        width: cfg.width,
-        height: cfg.height,
-        lists,
-    }
+    bins.tiles_x = tiles_x;
+    bins.tiles_y = tiles_y;
+    bins.tile = cfg.tile;
+    bins.width = cfg.width;
+    bins.height = cfg.height;
 }

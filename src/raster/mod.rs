@@ -167,10 +167,64 @@ pub fn draw<S: Shader>(
     triangles: &[[u32; 3]],
     cfg: &RasterConfig,
 ) -> (image::RgbImage, Stats) {
-    let clip = vertex::run(shader, vertices);
-    let (tris, mut stats) = setup::run::<S>(&clip, triangles, cfg);
-    let bins = bin::bin(&tris, cfg);
-    let (img, shaded) = tile::render(shader, &tris, &bins, cfg);
-    stats.pixels_shaded = shaded;
-    (img, stats)
+    Pipeline::default().draw(shader, vertices, triangles, cfg)
+}
+
+/// Wall time of each stage of the last frame a [`Pipeline`] drew.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StageTimes {
+    pub vertex: std::time::Duration,
+    pub clip_setup: std::time::Duration,
+    pub bin: std::time::Duration,
+    /// Coverage, depth, interpolation, shading and the 8-bit resolve, tile by tile.
+    pub tiles: std::time::Duration,
+}
+
+/// The tiled pipeline with its buffers (clip-space vertices, set-up triangles, tile lists)
+/// kept from one frame to the next, so that a stream of frames (`woven bench`) does not
+/// allocate and fault in megabytes of fresh pages every frame. The image is the same as
+/// [`draw`]'s, which is a `Pipeline` used once.
+#[derive(Default)]
+pub struct Pipeline {
+    clip: Vec<ClipVertex>,
+    chunks: Vec<Vec<setup::Triangle>>,
+    tris: Vec<setup::Triangle>,
+    bins: Option<bin::Bins>,
+    /// How long each stage of the last frame took.
+    pub times: StageTimes,
+}
+
+impl Pipeline {
+    /// Draws a frame, in the current rayon thread pool.
+    pub fn draw<S: Shader>(
+        &mut self,
+        shader: &S,
+        vertices: &[S::Vertex],
+        triangles: &[[u32; 3]],
+        cfg: &RasterConfig,
+    ) -> (image::RgbImage, Stats) {
+        let t0 = std::time::Instant::now();
+        vertex::run_into(shader, vertices, &mut self.clip);
+        let t1 = std::time::Instant::now();
+        let mut stats = setup::run_into::<S>(&self.clip, triangles, cfg, &mut self.chunks, &mut self.tris);
+        let t2 = std::time::Instant::now();
+        let bins = match &mut self.bins {
+            Some(b) => {
+                bin::bin_into(&self.tris, cfg, b);
+                b
+            }
+            none => none.insert(bin::bin(&self.tris, cfg)),
+        };
+        let t3 = std::time::Instant::now();
+        let (img, shaded) = tile::render(shader, &self.tris, bins, cfg);
+        let t4 = std::time::Instant::now();
+        self.times = StageTimes {
+            vertex: t1 - t0,
+            clip_setup: t2 - t1,
+            bin: t3 - t2,
+            tiles: t4 - t3,
+        };
+        stats.pixels_shaded = shaded;
+        (img, stats)
+    }
 }

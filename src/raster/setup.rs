@@ -89,27 +89,48 @@ pub struct Triangle {
 /// Clips and sets up every triangle. Chunks run in parallel and are concatenated in order, so
 /// the list (and with it the image) is the same for any thread count.
 pub fn run<S: Shader>(clip: &[ClipVertex], triangles: &[[u32; 3]], cfg: &RasterConfig) -> (Vec<Triangle>, Stats) {
+    let (mut chunks, mut tris) = (Vec::new(), Vec::new());
+    let stats = run_into::<S>(clip, triangles, cfg, &mut chunks, &mut tris);
+    (tris, stats)
+}
+
+/// Triangles per parallel setup chunk.
+const CHUNK: usize = 2048;
+
+/// [`run`] into buffers kept from frame to frame (`chunks` holds one list per chunk), so that a
+/// steady stream of frames allocates nothing here.
+pub fn run_into<S: Shader>(
+    clip: &[ClipVertex],
+    triangles: &[[u32; 3]],
+    cfg: &RasterConfig,
+    chunks: &mut Vec<Vec<Triangle>>,
+    tris: &mut Vec<Triangle>,
+) -> Stats {
     let vol = clip_volume(cfg);
-    let chunks: Vec<(Vec<Triangle>, Stats)> = triangles
-        .par_chunks(2048)
-        .map(|chunk| {
-            let mut out = Vec::with_capacity(chunk.len());
+    chunks.resize_with(triangles.len().div_ceil(CHUNK), Vec::new);
+    let stats: Vec<Stats> = triangles
+        .par_chunks(CHUNK)
+        .zip(chunks.par_iter_mut())
+        .map(|(chunk, out)| {
+            out.clear();
             let mut stats = Stats::default();
             for t in chunk {
                 let v = [&clip[t[0] as usize], &clip[t[1] as usize], &clip[t[2] as usize]];
                 stats.triangles_in += 1;
-                clip_and_setup(&vol, v, S::VARYINGS, cfg, &mut out, &mut stats);
+                clip_and_setup(&vol, v, S::VARYINGS, cfg, out, &mut stats);
             }
-            (out, stats)
+            stats
         })
         .collect();
-    let mut tris = Vec::with_capacity(chunks.iter().map(|c| c.0.len()).sum());
-    let mut stats = Stats::default();
-    for (t, s) in chunks {
-        tris.extend(t);
-        stats += s;
+    tris.clear();
+    for c in chunks.iter() {
+        tris.extend_from_slice(c);
     }
-    (tris, stats)
+    let mut total = Stats::default();
+    for s in stats {
+        total += s;
+    }
+    total
 }
 
 /// The clip volume of a frame: near, far, and a guard band of [`GUARD_BAND_PX`].

@@ -24,9 +24,13 @@ impl ClipVertex {
 
 /// Runs the vertex shader over all vertices.
 pub fn run<S: Shader>(shader: &S, vertices: &[S::Vertex]) -> Vec<ClipVertex> {
-    vertices
-        .par_iter()
-        .with_min_len(1024)
-        .map(|v| shader.vertex(v))
-        .collect()
+    let mut out = Vec::new();
+    run_into(shader, vertices, &mut out);
+    out
+}
+
+/// [`run`] into a buffer kept from frame to frame (the order is the vertices' order).
+pub fn run_into<S: Shader>(shader: &S, vertices: &[S::Vertex], out: &mut Vec<ClipVertex>) {
+    out.clear();
+    out.par_extend(vertices.par_iter().with_min_len(1024).map(|v| shader.vertex(v)));
 }
