@@ -74,7 +74,10 @@ pub struct Scene {
 
 /// One mesh, or several drawn together as one (concatenated in the order given).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
+#[serde(
+    untagged,
+    expecting = "expected a mesh (an OBJ path or builtin:NAME) or a list of meshes"
+)]
 pub enum MeshSource {
     One(String),
     Many(Vec<String>),
