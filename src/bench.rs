@@ -134,8 +134,8 @@ pub struct Stages {
 /// The stage breakdown as text.
 pub fn format_stages(st: &[Stages], threads: usize) -> String {
     let mut s = format!(
-        "where the time goes ({threads} thread{}), ms: vertex | clip+setup | bin | tiles\n",
-        if threads == 1 { "" } else { "s" }
+        "where the time goes ({}), ms: vertex | clip+setup | bin | tiles\n",
+        threads_label(threads)
     );
     for x in st {
         s += &format!(
@@ -320,26 +320,33 @@ pub fn table(r: &mut Runner<'_>, rounds: usize, warmup: usize, mut tick: impl Fn
     }
 }
 
+/// "1 thread", "2 threads".
+fn threads_label(n: usize) -> String {
+    format!("{n} thread{}", if n == 1 { "" } else { "s" })
+}
+
+/// The cells of one row, in the column order both tables use.
+fn cells(r: &ModeRow) -> [String; 7] {
+    [
+        r.mode.to_string(),
+        format!("{:.2}", r.median_ms),
+        format!("{:.3}", r.ratio),
+        format!("[{:.3}, {:.3}]", r.ratio_ci95[0], r.ratio_ci95[1]),
+        r.paper.map_or("-".to_string(), |p| format!("{p:.3}")),
+        format!("{:.1}", r.ns_per_shaded_pixel),
+        format!("{:.1}", r.mpixels_per_s),
+    ]
+}
+
 /// A plain-text table.
 pub fn format_table(t: &ThreadTable, header: &str) -> String {
-    let mut s = format!(
-        "{header}, {} thread{}\n",
-        t.threads,
-        if t.threads == 1 { "" } else { "s" }
-    );
+    let mut s = format!("{header}, {}\n", threads_label(t.threads));
     s += "mode          ms/frame   ratio   95% CI            paper   ns/shaded px   Mpixel/s\n";
     for r in &t.rows {
-        let paper = r.paper.map_or("     -".to_string(), |p| format!("{p:6.3}"));
+        let c = cells(r);
         s += &format!(
-            "{:<12} {:9.2}   {:5.3}   [{:5.3}, {:5.3}]    {}   {:12.1}   {:8.1}\n",
-            r.mode,
-            r.median_ms,
-            r.ratio,
-            r.ratio_ci95[0],
-            r.ratio_ci95[1],
-            paper,
-            r.ns_per_shaded_pixel,
-            r.mpixels_per_s
+            "{:<12} {:>9}   {:>5}   {:<16}  {:>6}   {:>12}   {:>8}\n",
+            c[0], c[1], c[2], c[3], c[4], c[5], c[6]
         );
     }
     s
@@ -347,22 +354,11 @@ pub fn format_table(t: &ThreadTable, header: &str) -> String {
 
 /// The same table in Markdown.
 pub fn markdown_table(t: &ThreadTable) -> String {
-    let mut s = format!("**{} thread{}**\n\n", t.threads, if t.threads == 1 { "" } else { "s" });
+    let mut s = format!("**{}**\n\n", threads_label(t.threads));
     s += "| mode | ms/frame | ratio to Gouraud | 95% CI | paper (Table 1) | ns/shaded pixel | Mpixel/s |\n";
     s += "|---|---:|---:|---:|---:|---:|---:|\n";
     for r in &t.rows {
-        let paper = r.paper.map_or("–".to_string(), |p| format!("{p:.3}"));
-        s += &format!(
-            "| {} | {:.2} | {:.3} | [{:.3}, {:.3}] | {} | {:.1} | {:.1} |\n",
-            r.mode,
-            r.median_ms,
-            r.ratio,
-            r.ratio_ci95[0],
-            r.ratio_ci95[1],
-            paper,
-            r.ns_per_shaded_pixel,
-            r.mpixels_per_s
-        );
+        s += &format!("| {} |\n", cells(r).join(" | "));
     }
     s
 }

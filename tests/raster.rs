@@ -15,7 +15,12 @@ struct Px {
 }
 
 fn px(x: f32, y: f32) -> Px {
-    Px { x, y, id: 0.0 }
+    pid(x, y, 0.0)
+}
+
+/// A vertex carrying a triangle id as its varying.
+fn pid(x: f32, y: f32, id: f32) -> Px {
+    Px { x, y, id }
 }
 
 /// Counts fragments per pixel (additive, no depth test); the red byte is the count.
@@ -196,46 +201,14 @@ fn shared_horizontal_edge_through_pixel_centres_belongs_to_the_lower_triangle() 
     // Edge y = 8.5 passes exactly through the centres of row 8. The upper quad has id 1, the
     // lower id 2 (with its own copies of the two shared vertices, so the ids do not blend).
     let v = [
-        Px {
-            x: 2.0,
-            y: 2.0,
-            id: 1.0,
-        },
-        Px {
-            x: 14.0,
-            y: 2.0,
-            id: 1.0,
-        },
-        Px {
-            x: 14.0,
-            y: 8.5,
-            id: 1.0,
-        },
-        Px {
-            x: 2.0,
-            y: 8.5,
-            id: 1.0,
-        },
-        Px {
-            x: 2.0,
-            y: 14.0,
-            id: 2.0,
-        },
-        Px {
-            x: 14.0,
-            y: 14.0,
-            id: 2.0,
-        },
-        Px {
-            x: 14.0,
-            y: 8.5,
-            id: 2.0,
-        },
-        Px {
-            x: 2.0,
-            y: 8.5,
-            id: 2.0,
-        },
+        pid(2.0, 2.0, 1.0),
+        pid(14.0, 2.0, 1.0),
+        pid(14.0, 8.5, 1.0),
+        pid(2.0, 8.5, 1.0),
+        pid(2.0, 14.0, 2.0),
+        pid(14.0, 14.0, 2.0),
+        pid(14.0, 8.5, 2.0),
+        pid(2.0, 8.5, 2.0),
     ];
     let tris = [[0, 3, 2], [0, 2, 1], [7, 4, 5], [7, 5, 6]];
     let c = counts(&v, &tris, 16, 16, 8);
@@ -253,46 +226,14 @@ fn shared_horizontal_edge_through_pixel_centres_belongs_to_the_lower_triangle() 
 fn shared_vertical_edge_through_pixel_centres_belongs_to_the_right_triangle() {
     // Edge x = 8.5 passes through the centres of column 8; it is the left edge of the right quad.
     let v = [
-        Px {
-            x: 2.0,
-            y: 2.0,
-            id: 1.0,
-        },
-        Px {
-            x: 8.5,
-            y: 2.0,
-            id: 1.0,
-        },
-        Px {
-            x: 8.5,
-            y: 14.0,
-            id: 1.0,
-        },
-        Px {
-            x: 2.0,
-            y: 14.0,
-            id: 1.0,
-        },
-        Px {
-            x: 8.5,
-            y: 2.0,
-            id: 2.0,
-        },
-        Px {
-            x: 14.0,
-            y: 2.0,
-            id: 2.0,
-        },
-        Px {
-            x: 14.0,
-            y: 14.0,
-            id: 2.0,
-        },
-        Px {
-            x: 8.5,
-            y: 14.0,
-            id: 2.0,
-        },
+        pid(2.0, 2.0, 1.0),
+        pid(8.5, 2.0, 1.0),
+        pid(8.5, 14.0, 1.0),
+        pid(2.0, 14.0, 1.0),
+        pid(8.5, 2.0, 2.0),
+        pid(14.0, 2.0, 2.0),
+        pid(14.0, 14.0, 2.0),
+        pid(8.5, 14.0, 2.0),
     ];
     let tris = [[0, 3, 2], [0, 2, 1], [4, 7, 6], [4, 6, 5]];
     let c = counts(&v, &tris, 16, 16, 8);

@@ -115,16 +115,20 @@ pub fn simulate(s: &Settings, mut progress: impl FnMut(u32, u32)) -> Cloth {
             stiffness: k,
         })
     };
-    for j in 0..n {
-        for i in 0..n {
-            if i + 1 < n {
-                link(&mut links, idx(i, j), idx(i + 1, j), s.stretch, &pos);
-            }
-            if j + 1 < n {
-                link(&mut links, idx(i, j), idx(i, j + 1), s.stretch, &pos);
+    // Links between particles `step` apart along each grid axis: structural (1) and bending (2).
+    let axis_links = |links: &mut Vec<Link>, step: u32, k: f32, pos: &[Vec3]| {
+        for j in 0..n {
+            for i in 0..n {
+                if i + step < n {
+                    link(links, idx(i, j), idx(i + step, j), k, pos);
+                }
+                if j + step < n {
+                    link(links, idx(i, j), idx(i, j + step), k, pos);
+                }
             }
         }
-    }
+    };
+    axis_links(&mut links, 1, s.stretch, &pos);
     let stretch_links = links.len();
     for j in 0..n - 1 {
         for i in 0..n - 1 {
@@ -132,16 +136,7 @@ pub fn simulate(s: &Settings, mut progress: impl FnMut(u32, u32)) -> Cloth {
             link(&mut links, idx(i + 1, j), idx(i, j + 1), s.shear, &pos);
         }
     }
-    for j in 0..n {
-        for i in 0..n {
-            if i + 2 < n {
-                link(&mut links, idx(i, j), idx(i + 2, j), s.bend, &pos);
-            }
-            if j + 2 < n {
-                link(&mut links, idx(i, j), idx(i, j + 2), s.bend, &pos);
-            }
-        }
-    }
+    axis_links(&mut links, 2, s.bend, &pos);
     // A tiny deterministic tilt breaks the perfect symmetry so the folds choose a side.
     for (k, p) in pos.iter_mut().enumerate() {
         let (i, j) = (k as u32 % n, k as u32 / n);
