@@ -190,6 +190,7 @@ pub struct Pipeline {
     chunks: Vec<Vec<setup::Triangle>>,
     tris: Vec<setup::Triangle>,
     bins: Option<bin::Bins>,
+    scratch: tile::Scratch,
     /// How long each stage of the last frame took.
     pub times: StageTimes,
 }
@@ -216,7 +217,7 @@ impl Pipeline {
             none => none.insert(bin::bin(&self.tris, cfg)),
         };
         let t3 = std::time::Instant::now();
-        let (img, shaded) = tile::render(shader, &self.tris, bins, cfg);
+        let (img, shaded) = tile::render(shader, &self.tris, bins, cfg, &mut self.scratch);
         let t4 = std::time::Instant::now();
         self.times = StageTimes {
             vertex: t1 - t0,

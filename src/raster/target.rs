@@ -21,6 +21,17 @@ impl Buffers {
             depth: vec![DEPTH_CLEAR; pixels],
         }
     }
+
+    /// Clears the first `pixels` entries for a new window, growing the buffers if needed; the
+    /// tiled path keeps one `Buffers` per worker and reuses it for every tile it draws.
+    pub fn reset(&mut self, pixels: usize, clear: Vec3) {
+        if self.color.len() < pixels {
+            self.color.resize(pixels, clear);
+            self.depth.resize(pixels, DEPTH_CLEAR);
+        }
+        self.color[..pixels].fill(clear);
+        self.depth[..pixels].fill(DEPTH_CLEAR);
+    }
 }
 
 /// The 8-bit value of one pixel's accumulated colour under shader `S`.
@@ -34,5 +45,22 @@ pub fn resolve_pixel<S: Shader>(shader: &S, c: Vec3) -> [u8; 3] {
             color::encode_direct(v.y),
             color::encode_direct(v.z),
         ],
+    }
+}
+
+/// Resolves a row of pixels into `dst` (3 bytes each). Neighbouring pixels are often equal (the
+/// background, flat debug colours), so the last encoded value is remembered: a cache of a pure
+/// function keyed on the exact bits, so the bytes are those of [`resolve_pixel`].
+#[inline]
+pub fn resolve_row<S: Shader>(shader: &S, src: &[Vec3], dst: &mut [u8]) {
+    let mut last_key = None;
+    let mut last = [0u8; 3];
+    for (c, out) in src.iter().zip(dst.chunks_exact_mut(3)) {
+        let key = c.to_array().map(f32::to_bits);
+        if last_key != Some(key) {
+            last = resolve_pixel(shader, *c);
+            last_key = Some(key);
+        }
+        out.copy_from_slice(&last);
     }
 }

@@ -8,35 +8,99 @@
 use super::bin::{Bins, TileRect};
 use super::fragment::{self, Target};
 use super::setup::Triangle;
-use super::target::{Buffers, resolve_pixel};
+use super::target::{Buffers, resolve_row};
 use super::{RasterConfig, Shader};
 use rayon::prelude::*;
+use std::sync::Mutex;
 
-/// Renders all tiles and assembles the 8-bit image. Returns it with the shaded-pixel count.
-pub fn render<S: Shader>(shader: &S, tris: &[Triangle], bins: &Bins, cfg: &RasterConfig) -> (image::RgbImage, u64) {
-    let tiles: Vec<(Vec<u8>, u64)> = (0..bins.lists.len())
-        .into_par_iter()
-        .map(|t| render_tile(shader, tris, &bins.lists[t], bins.rect(t)))
-        .collect();
-    let mut img = image::RgbImage::new(cfg.width, cfg.height);
-    let stride = cfg.width as usize * 3;
-    let mut shaded = 0;
-    for (t, (rgb, n)) in tiles.iter().enumerate() {
-        shaded += n;
-        let r = bins.rect(t);
-        let row = r.width() * 3;
-        let dst: &mut [u8] = &mut img;
-        for y in 0..r.height() {
-            let at = (r.y0 as usize + y) * stride + r.x0 as usize * 3;
-            dst[at..at + row].copy_from_slice(&rgb[y * row..(y + 1) * row]);
-        }
+/// One tile-sized colour and depth buffer per worker thread, kept by the caller from frame to
+/// frame: a tile is drawn into its worker's buffer and resolved straight into the image, so a
+/// frame allocates nothing per tile.
+#[derive(Default)]
+pub struct Scratch {
+    workers: Vec<Mutex<Buffers>>,
+}
+
+impl Scratch {
+    fn prepare(&mut self, threads: usize) {
+        self.workers
+            .resize_with(threads.max(1), || Mutex::new(Buffers::new(0, glam::Vec3::ZERO)));
     }
+
+    fn worker(&self) -> std::sync::MutexGuard<'_, Buffers> {
+        let i = rayon::current_thread_index().unwrap_or(0) % self.workers.len();
+        // A tile task runs no nested parallel work, so a worker never waits on its own slot;
+        // a poisoned slot only means another frame panicked, and the buffer is reset anyway.
+        self.workers[i].lock().unwrap_or_else(|e| e.into_inner())
+    }
+}
+
+/// The output image, written by the tile tasks in place.
+struct Canvas {
+    bytes: *mut u8,
+    len: usize,
+    stride: usize,
+}
+
+// SAFETY: the tasks write through `Canvas::row` only, each into its own tile's rectangle, and
+// the rectangles of `Bins::rect` partition the frame: no byte is written by two tasks, and
+// nothing reads the image until every task has finished.
+unsafe impl Sync for Canvas {}
+
+impl Canvas {
+    /// Row `y` of the tile `r`, as RGB bytes.
+    ///
+    /// SAFETY: the caller must be the only one writing tile `r`.
+    #[allow(clippy::mut_from_ref)]
+    unsafe fn row(&self, r: TileRect, y: usize) -> &mut [u8] {
+        let at = (r.y0 as usize + y) * self.stride + r.x0 as usize * 3;
+        let n = r.width() * 3;
+        assert!(at + n <= self.len, "tile row outside the image");
+        // SAFETY: in bounds (checked above) and exclusive (the caller's promise).
+        unsafe { std::slice::from_raw_parts_mut(self.bytes.add(at), n) }
+    }
+}
+
+/// Renders all tiles into the 8-bit image. Returns it with the shaded-pixel count.
+pub fn render<S: Shader>(
+    shader: &S,
+    tris: &[Triangle],
+    bins: &Bins,
+    cfg: &RasterConfig,
+    scratch: &mut Scratch,
+) -> (image::RgbImage, u64) {
+    scratch.prepare(rayon::current_num_threads());
+    let scratch = &*scratch;
+    let mut img = image::RgbImage::new(cfg.width, cfg.height);
+    let canvas = {
+        let bytes: &mut [u8] = &mut img;
+        Canvas {
+            bytes: bytes.as_mut_ptr(),
+            len: bytes.len(),
+            stride: cfg.width as usize * 3,
+        }
+    };
+    let canvas = &canvas;
+    let shaded = (0..bins.lists.len())
+        .into_par_iter()
+        .map(|t| {
+            let rect = bins.rect(t);
+            let mut buf = scratch.worker();
+            let shaded = render_tile(shader, tris, &bins.lists[t], rect, &mut buf);
+            for y in 0..rect.height() {
+                let src = &buf.color[y * rect.width()..(y + 1) * rect.width()];
+                // SAFETY: task `t` is the only one that draws tile `t`.
+                resolve_row(shader, src, unsafe { canvas.row(rect, y) });
+            }
+            shaded
+        })
+        .sum();
     (img, shaded)
 }
 
-/// Draws one tile's triangles and resolves it to 8-bit RGB (row-major within the tile).
-fn render_tile<S: Shader>(shader: &S, tris: &[Triangle], list: &[u32], rect: TileRect) -> (Vec<u8>, u64) {
-    let mut buf = Buffers::new(rect.width() * rect.height(), shader.clear_color());
+/// Draws one tile's triangles into `buf` (row-major within the tile).
+fn render_tile<S: Shader>(shader: &S, tris: &[Triangle], list: &[u32], rect: TileRect, buf: &mut Buffers) -> u64 {
+    buf.reset(rect.width() * rect.height(), shader.clear_color());
     let mut target = Target {
         color: &mut buf.color,
         depth: &mut buf.depth,
@@ -48,8 +112,7 @@ fn render_tile<S: Shader>(shader: &S, tris: &[Triangle], list: &[u32], rect: Til
     for &i in list {
         shaded += raster_triangle(shader, &tris[i as usize], rect, &mut target);
     }
-    let rgb = buf.color.iter().flat_map(|&c| resolve_pixel(shader, c)).collect();
-    (rgb, shaded)
+    shaded
 }
 
 /// Walks the part of a triangle's bounding box inside `rect` in 2×2 quads.
