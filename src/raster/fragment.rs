@@ -3,9 +3,11 @@
 //! [`shade_quad`], so they can only differ in *which* quads they visit, never in what a quad
 //! computes.
 //!
-//! Lanes are numbered `0 = (x, y)`, `1 = (x+1, y)`, `2 = (x, y+1)`, `3 = (x+1, y+1)`. All four
-//! lanes are interpolated even when only some are covered ("helper" lanes, as on a GPU), so
-//! that a shader can take the screen-space derivative of any varying.
+//! Lanes are numbered `0 = (x, y)`, `1 = (x+1, y)`, `2 = (x, y+1)`, `3 = (x+1, y+1)`. Lanes
+//! that are not shaded are still interpolated ("helper" lanes, as on a GPU) for the varyings a
+//! shader differentiates ([`Shader::DERIVATIVES`]), so that `ddx`/`ddy` see the whole quad.
+//! Every lane value is the same expression of the same inputs whether or not it is shaded, so
+//! which lanes are interpolated cannot change a bit of the result.
 
 use super::setup::Triangle;
 use super::{Blend, MAX_VARYINGS, Shader};
@@ -61,7 +63,7 @@ impl<'a> Fragment<'a> {
         Vec4::new(self.get(k), self.get(k + 1), self.get(k + 2), self.get(k + 3))
     }
     /// `∂/∂x` of varying `k`: the difference across this pixel's quad row (coarse, like a
-    /// GPU's `dFdx`).
+    /// GPU's `dFdx`). `k` must be in the shader's [`Shader::DERIVATIVES`].
     #[inline(always)]
     pub fn ddx(&self, k: usize) -> f32 {
         let row = self.lane & 2;
@@ -160,8 +162,15 @@ pub fn shade_quad<S: Shader>(
                 bary[l][2] * tri.inv_w[2],
             ];
             let r = 1.0 / (p[0] + p[1] + p[2]);
-            for k in 0..S::VARYINGS {
-                quad.vary[l][k] = (p[0] * tri.vary[0][k] + p[1] * tri.vary[1][k] + p[2] * tri.vary[2][k]) * r;
+            let lerp = |k: usize| (p[0] * tri.vary[0][k] + p[1] * tri.vary[1][k] + p[2] * tri.vary[2][k]) * r;
+            if mask & (1 << l) != 0 {
+                for k in 0..S::VARYINGS {
+                    quad.vary[l][k] = lerp(k);
+                }
+            } else {
+                for k in S::DERIVATIVES {
+                    quad.vary[l][k] = lerp(k);
+                }
             }
         }
     }

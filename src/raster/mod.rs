@@ -69,6 +69,11 @@ pub trait Shader: Sync {
     /// How many of the [`MAX_VARYINGS`] slots the vertex stage fills and the rasterizer
     /// interpolates (perspective-correct).
     const VARYINGS: usize;
+    /// The varyings whose screen-space derivatives the fragment function takes
+    /// ([`Fragment::ddx`], [`Fragment::ddy`]). A quad's covered lanes get every varying; its
+    /// helper lanes (uncovered, or failing the depth test) are only there for derivatives, so
+    /// they get only these: what a GPU compiler would find by looking for `dFdx`.
+    const DERIVATIVES: core::ops::Range<usize> = 0..0;
     /// Whether fragments are depth-tested (LESS) and write depth.
     const DEPTH_TEST: bool = true;
     const BLEND: Blend = Blend::Replace;

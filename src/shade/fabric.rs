@@ -93,6 +93,7 @@ pub const WEFT_VIEW: Vec3 = Vec3::new(0.2, 0.55, 0.95);
 impl<const LOOK: u8> Shader for FabricShader<LOOK> {
     type Vertex = Vertex;
     const VARYINGS: usize = 12;
+    const DERIVATIVES: core::ops::Range<usize> = UV..UV + 2;
     const ENCODING: Encoding = if LOOK == ANISO || LOOK == FULL {
         Encoding::Srgb
     } else {
