@@ -93,7 +93,7 @@ impl<'a> Runner<'a> {
     }
 
     /// Renders job `j` of [`JOBS`] once: (seconds, pixels shaded, stage milliseconds).
-    pub fn frame(&mut self, j: usize) -> (f64, u64, [f64; 4]) {
+    pub fn frame(&mut self, j: usize) -> (f64, u64, [f64; 3]) {
         let u = Uniforms::new(self.scene);
         let m = (&self.scene.material).into();
         let model = crate::fabric::model::Model::new(&self.scene.fabric);
@@ -115,7 +115,7 @@ impl<'a> Runner<'a> {
         (
             r.seconds,
             r.stats.pixels_shaded,
-            [ms(t.vertex), ms(t.clip_setup), ms(t.bin), ms(t.tiles)],
+            [ms(t.vertex), ms(t.setup_bin), ms(t.tiles)],
         )
     }
 }
@@ -125,8 +125,8 @@ impl<'a> Runner<'a> {
 pub struct Stages {
     pub mode: &'static str,
     pub vertex: f64,
-    pub clip_setup: f64,
-    pub bin: f64,
+    /// Clipping, setup and binning, fused per chunk and run in parallel.
+    pub setup_bin: f64,
     /// Coverage, depth test, interpolation, shading and the 8-bit resolve, tile by tile.
     pub tiles: f64,
 }
@@ -134,13 +134,13 @@ pub struct Stages {
 /// The stage breakdown as text.
 pub fn format_stages(st: &[Stages], threads: usize) -> String {
     let mut s = format!(
-        "where the time goes ({}), ms: vertex | clip+setup | bin | tiles\n",
+        "where the time goes ({}), ms: vertex | clip+setup+bin | tiles\n",
         threads_label(threads)
     );
     for x in st {
         s += &format!(
-            "  {:<12} {:6.2} | {:6.2} | {:6.2} | {:6.2}\n",
-            x.mode, x.vertex, x.clip_setup, x.bin, x.tiles
+            "  {:<12} {:6.2} | {:14.2} | {:6.2}\n",
+            x.mode, x.vertex, x.setup_bin, x.tiles
         );
     }
     s
@@ -152,8 +152,8 @@ pub struct Round {
     pub order: Vec<&'static str>,
     /// Milliseconds per job, in [`JOBS`] order.
     pub ms: [f64; 5],
-    /// Per job: vertex, clip+setup, bin and tile milliseconds.
-    pub stage_ms: [[f64; 4]; 5],
+    /// Per job: vertex, clip+setup+bin and tile milliseconds.
+    pub stage_ms: [[f64; 3]; 5],
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -270,7 +270,7 @@ pub fn table(r: &mut Runner<'_>, rounds: usize, warmup: usize, mut tick: impl Fn
     let mut shaded = [0u64; 5];
     for k in 0..rounds {
         let mut ms = [0.0; 5];
-        let mut stage_ms = [[0.0; 4]; 5];
+        let mut stage_ms = [[0.0; 3]; 5];
         let mut order = Vec::with_capacity(JOBS.len());
         for step in 0..JOBS.len() {
             let j = (step + k) % JOBS.len();
@@ -310,9 +310,8 @@ pub fn table(r: &mut Runner<'_>, rounds: usize, warmup: usize, mut tick: impl Fn
                 Stages {
                     mode: JOBS[j],
                     vertex: stage(0),
-                    clip_setup: stage(1),
-                    bin: stage(2),
-                    tiles: stage(3),
+                    setup_bin: stage(1),
+                    tiles: stage(2),
                 }
             })
             .collect(),

@@ -1,6 +1,10 @@
 //! Binning: each triangle is appended to the list of every tile its bounding box touches, in
 //! submission order. A tile later replays exactly its list, so every pixel sees the triangles
 //! that can cover it in the order they were submitted.
+//!
+//! The pipeline bins each setup chunk's triangles on the thread that set them up
+//! ([`super::setup::Batch`]); a tile then replays the chunks in order and each chunk's list in
+//! order, which is the submission order again, with no serial pass over all triangles.
 
 use super::RasterConfig;
 use super::setup::Triangle;
@@ -23,18 +27,32 @@ impl TileRect {
     }
 }
 
-/// The tile grid of a frame and each tile's triangle list.
-pub struct Bins {
+/// The tile grid of a frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Grid {
     pub tiles_x: u32,
     pub tiles_y: u32,
     pub tile: u32,
     pub width: u32,
     pub height: u32,
-    /// `lists[ty * tiles_x + tx]`: indices into the triangle list, ascending.
-    pub lists: Vec<Vec<u32>>,
 }
 
-impl Bins {
+impl Grid {
+    pub fn new(cfg: &RasterConfig) -> Grid {
+        Grid {
+            tiles_x: cfg.width.div_ceil(cfg.tile),
+            tiles_y: cfg.height.div_ceil(cfg.tile),
+            tile: cfg.tile,
+            width: cfg.width,
+            height: cfg.height,
+        }
+    }
+
+    pub fn tiles(&self) -> usize {
+        (self.tiles_x * self.tiles_y) as usize
+    }
+
+    /// Tile `index`'s pixels. The rectangles of all tiles partition the frame.
     pub fn rect(&self, index: usize) -> TileRect {
         let (tx, ty) = ((index as u32 % self.tiles_x), (index as u32 / self.tiles_x));
         let x0 = tx * self.tile;
@@ -48,25 +66,25 @@ impl Bins {
     }
 }
 
+/// Each tile's list of the triangles (of one triangle list) whose bounding box touches it.
+#[derive(Default)]
+pub struct Bins {
+    pub grid: Grid,
+    /// `lists[ty * tiles_x + tx]`: indices into the triangle list, ascending.
+    pub lists: Vec<Vec<u32>>,
+}
+
 /// Bins the set-up triangles by bounding box.
 pub fn bin(tris: &[Triangle], cfg: &RasterConfig) -> Bins {
-    let mut bins = Bins {
-        tiles_x: 0,
-        tiles_y: 0,
-        tile: cfg.tile,
-        width: cfg.width,
-        height: cfg.height,
-        lists: Vec::new(),
-    };
+    let mut bins = Bins::default();
     bin_into(tris, cfg, &mut bins);
     bins
 }
 
 /// [`bin`] into lists kept from frame to frame.
 pub fn bin_into(tris: &[Triangle], cfg: &RasterConfig, bins: &mut Bins) {
-    let tiles_x = cfg.width.div_ceil(cfg.tile);
-    let tiles_y = cfg.height.div_ceil(cfg.tile);
-    bins.lists.resize_with((tiles_x * tiles_y) as usize, Vec::new);
+    let grid = Grid::new(cfg);
+    bins.lists.resize_with(grid.tiles(), Vec::new);
     for l in &mut bins.lists {
         l.clear();
     }
@@ -75,13 +93,9 @@ pub fn bin_into(tris: &[Triangle], cfg: &RasterConfig, bins: &mut Bins) {
     for (i, tri) in tris.iter().enumerate() {
         for ty in tri.y0 / t..=tri.y1 / t {
             for tx in tri.x0 / t..=tri.x1 / t {
-                lists[(ty as u32 * tiles_x + tx as u32) as usize].push(i as u32);
+                lists[(ty as u32 * grid.tiles_x + tx as u32) as usize].push(i as u32);
             }
         }
     }
-    bins.tiles_x = tiles_x;
-    bins.tiles_y = tiles_y;
-    bins.tile = cfg.tile;
-    bins.width = cfg.width;
-    bins.height = cfg.height;
+    bins.grid = grid;
 }

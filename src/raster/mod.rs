@@ -3,8 +3,8 @@
 //! ```text
 //! vertices → vertex stage (Shader::vertex)      vertex.rs
 //!          → homogeneous clipping               clip.rs
-//!          → fixed-point triangle setup         setup.rs
-//!          → binning into tiles                 bin.rs
+//!          → fixed-point triangle setup         setup.rs  } fused, one chunk of triangles
+//!          → binning into tiles                 bin.rs    } per task, in parallel
 //!          → tiles in parallel, 2×2 quads       tile.rs   (naive.rs: the oracle, one bbox loop)
 //!          → depth test, interpolation, shade   fragment.rs
 //!          → resolve to 8-bit                   target.rs
@@ -179,8 +179,8 @@ pub fn draw<S: Shader>(
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StageTimes {
     pub vertex: std::time::Duration,
-    pub clip_setup: std::time::Duration,
-    pub bin: std::time::Duration,
+    /// Clipping, setup and binning: one fused stage, chunk by chunk in parallel.
+    pub setup_bin: std::time::Duration,
     /// Coverage, depth, interpolation, shading and the 8-bit resolve, tile by tile.
     pub tiles: std::time::Duration,
 }
@@ -192,9 +192,7 @@ pub struct StageTimes {
 #[derive(Default)]
 pub struct Pipeline {
     clip: Vec<ClipVertex>,
-    chunks: Vec<Vec<setup::Triangle>>,
-    tris: Vec<setup::Triangle>,
-    bins: Option<bin::Bins>,
+    batches: Vec<setup::Batch>,
     scratch: tile::Scratch,
     /// How long each stage of the last frame took.
     pub times: StageTimes,
@@ -212,23 +210,14 @@ impl Pipeline {
         let t0 = std::time::Instant::now();
         vertex::run_into(shader, vertices, &mut self.clip);
         let t1 = std::time::Instant::now();
-        let mut stats = setup::run_into::<S>(&self.clip, triangles, cfg, &mut self.chunks, &mut self.tris);
+        let mut stats = setup::run_binned::<S>(&self.clip, triangles, cfg, &mut self.batches, true);
         let t2 = std::time::Instant::now();
-        let bins = match &mut self.bins {
-            Some(b) => {
-                bin::bin_into(&self.tris, cfg, b);
-                b
-            }
-            none => none.insert(bin::bin(&self.tris, cfg)),
-        };
+        let (img, shaded) = tile::render(shader, &self.batches, cfg, &mut self.scratch);
         let t3 = std::time::Instant::now();
-        let (img, shaded) = tile::render(shader, &self.tris, bins, cfg, &mut self.scratch);
-        let t4 = std::time::Instant::now();
         self.times = StageTimes {
             vertex: t1 - t0,
-            clip_setup: t2 - t1,
-            bin: t3 - t2,
-            tiles: t4 - t3,
+            setup_bin: t2 - t1,
+            tiles: t3 - t2,
         };
         stats.pixels_shaded = shaded;
         (img, stats)

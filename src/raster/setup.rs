@@ -19,6 +19,7 @@
 //! Range: the guard band keeps |screen coordinate| ≤ 2^19 px, so snapped coordinates fit in 28
 //! bits, edge coefficients in 29, the constant term in 58: no i64 overflow is possible.
 
+use super::bin::{self as bins, Bins};
 use super::clip::{self, ClipVolume, Clipped};
 use super::vertex::ClipVertex;
 use super::{Cull, MAX_VARYINGS, RasterConfig, Shader, Stats};
@@ -86,51 +87,62 @@ pub struct Triangle {
     pub vary: [[f32; MAX_VARYINGS]; 3],
 }
 
-/// Clips and sets up every triangle. Chunks run in parallel and are concatenated in order, so
-/// the list (and with it the image) is the same for any thread count.
+/// Clips and sets up every triangle into one list, in submission order (the naive oracle's
+/// input). Chunks run in parallel and are concatenated in order, so the list is the same for
+/// any thread count.
 pub fn run<S: Shader>(clip: &[ClipVertex], triangles: &[[u32; 3]], cfg: &RasterConfig) -> (Vec<Triangle>, Stats) {
-    let (mut chunks, mut tris) = (Vec::new(), Vec::new());
-    let stats = run_into::<S>(clip, triangles, cfg, &mut chunks, &mut tris);
+    let mut batches = Vec::new();
+    let stats = run_binned::<S>(clip, triangles, cfg, &mut batches, false);
+    let mut tris = Vec::new();
+    for b in &batches {
+        tris.extend_from_slice(&b.tris);
+    }
     (tris, stats)
 }
 
 /// Triangles per parallel setup chunk.
 const CHUNK: usize = 2048;
 
-/// [`run`] into buffers kept from frame to frame (`chunks` holds one list per chunk), so that a
-/// steady stream of frames allocates nothing here.
-pub fn run_into<S: Shader>(
+/// The set-up triangles of one chunk of the input, and (in the tiled pipeline) their bins.
+#[derive(Default)]
+pub struct Batch {
+    pub tris: Vec<Triangle>,
+    pub bins: Bins,
+}
+
+/// Clips, sets up and (with `bin`) bins every triangle, one [`Batch`] per chunk of [`CHUNK`]
+/// input triangles, in parallel. The batches are kept from frame to frame, so that a steady
+/// stream of frames allocates nothing here, and nothing is concatenated: the tiles read the
+/// batches in order.
+pub fn run_binned<S: Shader>(
     clip: &[ClipVertex],
     triangles: &[[u32; 3]],
     cfg: &RasterConfig,
-    chunks: &mut Vec<Vec<Triangle>>,
-    tris: &mut Vec<Triangle>,
+    batches: &mut Vec<Batch>,
+    bin: bool,
 ) -> Stats {
     let vol = clip_volume(cfg);
-    chunks.resize_with(triangles.len().div_ceil(CHUNK), Vec::new);
-    let stats: Vec<Stats> = triangles
+    batches.resize_with(triangles.len().div_ceil(CHUNK), Batch::default);
+    triangles
         .par_chunks(CHUNK)
-        .zip(chunks.par_iter_mut())
+        .zip(batches.par_iter_mut())
         .map(|(chunk, out)| {
-            out.clear();
+            out.tris.clear();
             let mut stats = Stats::default();
             for t in chunk {
                 let v = [&clip[t[0] as usize], &clip[t[1] as usize], &clip[t[2] as usize]];
                 stats.triangles_in += 1;
-                clip_and_setup(&vol, v, S::VARYINGS, cfg, out, &mut stats);
+                clip_and_setup(&vol, v, S::VARYINGS, cfg, &mut out.tris, &mut stats);
+            }
+            if bin {
+                bins::bin_into(&out.tris, cfg, &mut out.bins);
             }
             stats
         })
-        .collect();
-    tris.clear();
-    for c in chunks.iter() {
-        tris.extend_from_slice(c);
-    }
-    let mut total = Stats::default();
-    for s in stats {
-        total += s;
-    }
-    total
+        .reduce(Stats::default, |mut a, b| {
+            a += b;
+            a
+        })
 }
 
 /// The clip volume of a frame: near, far, and a guard band of [`GUARD_BAND_PX`].

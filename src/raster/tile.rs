@@ -5,9 +5,9 @@
 //! Every pixel is written by one task only, and no float is reduced across tasks, so the image
 //! is the same for any thread count and any (even) tile size.
 
-use super::bin::{Bins, TileRect};
+use super::bin::{Grid, TileRect};
 use super::fragment::{self, Target};
-use super::setup::Triangle;
+use super::setup::{Batch, Triangle};
 use super::target::{Buffers, resolve_row};
 use super::{RasterConfig, Shader};
 use rayon::prelude::*;
@@ -43,7 +43,7 @@ struct Canvas {
 }
 
 // SAFETY: the tasks write through `Canvas::row` only, each into its own tile's rectangle, and
-// the rectangles of `Bins::rect` partition the frame: no byte is written by two tasks, and
+// the rectangles of `Grid::rect` partition the frame: no byte is written by two tasks, and
 // nothing reads the image until every task has finished.
 unsafe impl Sync for Canvas {}
 
@@ -64,11 +64,11 @@ impl Canvas {
 /// Renders all tiles into the 8-bit image. Returns it with the shaded-pixel count.
 pub fn render<S: Shader>(
     shader: &S,
-    tris: &[Triangle],
-    bins: &Bins,
+    batches: &[Batch],
     cfg: &RasterConfig,
     scratch: &mut Scratch,
 ) -> (image::RgbImage, u64) {
+    let grid = Grid::new(cfg);
     scratch.prepare(rayon::current_num_threads());
     let scratch = &*scratch;
     let mut img = image::RgbImage::new(cfg.width, cfg.height);
@@ -81,12 +81,12 @@ pub fn render<S: Shader>(
         }
     };
     let canvas = &canvas;
-    let shaded = (0..bins.lists.len())
+    let shaded = (0..grid.tiles())
         .into_par_iter()
         .map(|t| {
-            let rect = bins.rect(t);
+            let rect = grid.rect(t);
             let mut buf = scratch.worker();
-            let shaded = render_tile(shader, tris, &bins.lists[t], rect, &mut buf);
+            let shaded = render_tile(shader, batches, t, rect, &mut buf);
             for y in 0..rect.height() {
                 let src = &buf.color[y * rect.width()..(y + 1) * rect.width()];
                 // SAFETY: task `t` is the only one that draws tile `t`.
@@ -98,8 +98,9 @@ pub fn render<S: Shader>(
     (img, shaded)
 }
 
-/// Draws one tile's triangles into `buf` (row-major within the tile).
-fn render_tile<S: Shader>(shader: &S, tris: &[Triangle], list: &[u32], rect: TileRect, buf: &mut Buffers) -> u64 {
+/// Draws tile `t`'s triangles into `buf` (row-major within the tile): the batches in order,
+/// each batch's list in order, which is submission order.
+fn render_tile<S: Shader>(shader: &S, batches: &[Batch], t: usize, rect: TileRect, buf: &mut Buffers) -> u64 {
     buf.reset(rect.width() * rect.height(), shader.clear_color());
     let mut target = Target {
         color: &mut buf.color,
@@ -109,8 +110,10 @@ fn render_tile<S: Shader>(shader: &S, tris: &[Triangle], list: &[u32], rect: Til
         stride: rect.width(),
     };
     let mut shaded = 0;
-    for &i in list {
-        shaded += raster_triangle(shader, &tris[i as usize], rect, &mut target);
+    for b in batches {
+        for &i in &b.bins.lists[t] {
+            shaded += raster_triangle(shader, &b.tris[i as usize], rect, &mut target);
+        }
     }
     shaded
 }
