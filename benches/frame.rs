@@ -146,9 +146,37 @@ fn front_end(c: &mut Criterion) {
     });
 }
 
+/// `pow` over 16k shading-like inputs (bases in [½, 1), exponents 1–128): libm's `powf`, the
+/// same bits from `math::pow` (one lane) and from `pow_lanes` over 4 and 8 lanes.
+fn pow(c: &mut Criterion) {
+    use woven::math::pow::pow_lanes;
+    let x: Vec<f32> = (0..16384).map(|i| 0.5 + (i as f32 * 0.618_034).fract() * 0.5).collect();
+    let y: Vec<f32> = (0..16384)
+        .map(|i| 1.0 + (i as f32 * 0.414_213_56).fract() * 127.0)
+        .collect();
+    c.bench_function("pow16k/libm", |b| {
+        b.iter(|| x.iter().zip(&y).map(|(&x, &y)| libm::powf(x, y)).sum::<f32>())
+    });
+    c.bench_function("pow16k/lanes1", |b| {
+        b.iter(|| x.iter().zip(&y).map(|(&x, &y)| woven::math::pow(x, y)).sum::<f32>())
+    });
+    fn lanes<const N: usize>(x: &[f32], y: &[f32]) -> f32 {
+        x.chunks_exact(N)
+            .zip(y.chunks_exact(N))
+            .map(|(x, y)| {
+                pow_lanes::<N>(x.try_into().unwrap(), y.try_into().unwrap())
+                    .iter()
+                    .sum::<f32>()
+            })
+            .sum()
+    }
+    c.bench_function("pow16k/lanes4", |b| b.iter(|| lanes::<4>(&x, &y)));
+    c.bench_function("pow16k/lanes8", |b| b.iter(|| lanes::<8>(&x, &y)));
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20);
-    targets = frames, kernels, front_end
+    targets = frames, kernels, front_end, pow
 }
 criterion_main!(benches);

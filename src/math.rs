@@ -6,10 +6,13 @@
 //! function in woven goes through this module, which forwards to the pure-Rust `libm` crate.
 //! Nothing here may use `mul_add`: a fused multiply-add rounds once instead of twice.
 
-/// `x^y` (libm's `powf`, the same bits on every platform).
+pub mod pow;
+
+/// `x^y`: libm's `powf`, bit for bit (the same bits on every platform), computed by
+/// [`pow::pow_lanes`], the version that also runs in SIMD lanes.
 #[inline]
 pub fn pow(x: f32, y: f32) -> f32 {
-    libm::powf(x, y)
+    pow::pow(x, y)
 }
 
 /// `sin x`, platform-independent.
