@@ -89,7 +89,7 @@ pub struct Target<'a> {
 
 impl Target<'_> {
     #[inline(always)]
-    fn index(&self, x: i32, y: i32) -> usize {
+    pub fn index(&self, x: i32, y: i32) -> usize {
         (y - self.y0) as usize * self.stride + (x - self.x0) as usize
     }
 }
@@ -110,6 +110,61 @@ pub fn coverage(tri: &Triangle, e: &[[i64; 4]; 3]) -> u32 {
     mask
 }
 
+/// The edge values `e[i][l]` of the quad whose top-left pixel is `(qx, qy)`, each evaluated
+/// from scratch (the tiled walk steps them incrementally; integers, so the values are equal).
+#[inline(always)]
+pub fn edges_at(tri: &Triangle, qx: i32, qy: i32) -> [[i64; 4]; 3] {
+    tri.edges
+        .map(|edge| core::array::from_fn(|l| edge.at(qx + LANE_DX[l], qy + LANE_DY[l])))
+}
+
+/// Screen-space barycentrics and depth of each lane (z/w is affine in screen space).
+#[inline(always)]
+pub fn lane_depths(tri: &Triangle, e: &[[i64; 4]; 3]) -> ([[f32; 3]; 4], [f32; 4]) {
+    let mut bary = [[0.0f32; 3]; 4];
+    let mut z = [0.0f32; 4];
+    for l in 0..4 {
+        let b = [
+            e[0][l] as f32 * tri.inv_area,
+            e[1][l] as f32 * tri.inv_area,
+            e[2][l] as f32 * tri.inv_area,
+        ];
+        z[l] = b[0] * tri.z[0] + b[1] * tri.z[1] + b[2] * tri.z[2];
+        bary[l] = b;
+    }
+    (bary, z)
+}
+
+/// Perspective-correct varyings (interpolate attr/w and 1/w, divide): every varying at the
+/// lanes in `shaded`, the shader's [`Shader::DERIVATIVES`] at the others.
+#[inline(always)]
+pub fn interpolate<S: Shader>(tri: &Triangle, bary: &[[f32; 3]; 4], shaded: u32) -> Quad {
+    let mut quad = Quad {
+        vary: [[0.0; MAX_VARYINGS]; 4],
+    };
+    if S::VARYINGS > 0 {
+        for l in 0..4 {
+            let p = [
+                bary[l][0] * tri.inv_w[0],
+                bary[l][1] * tri.inv_w[1],
+                bary[l][2] * tri.inv_w[2],
+            ];
+            let r = 1.0 / (p[0] + p[1] + p[2]);
+            let lerp = |k: usize| (p[0] * tri.vary[0][k] + p[1] * tri.vary[1][k] + p[2] * tri.vary[2][k]) * r;
+            if shaded & (1 << l) != 0 {
+                for k in 0..S::VARYINGS {
+                    quad.vary[l][k] = lerp(k);
+                }
+            } else {
+                for k in S::DERIVATIVES {
+                    quad.vary[l][k] = lerp(k);
+                }
+            }
+        }
+    }
+    quad
+}
+
 /// Depth-tests, interpolates, shades and writes the covered lanes (`mask`) of the quad whose
 /// top-left pixel is `(qx, qy)`; `e[i][l]` is edge `i` at lane `l`. Returns how many lanes
 /// were shaded.
@@ -124,18 +179,7 @@ pub fn shade_quad<S: Shader>(
     mut mask: u32,
     target: &mut Target<'_>,
 ) -> u64 {
-    // Screen-space barycentrics and depth (z/w is affine in screen space).
-    let mut bary = [[0.0f32; 3]; 4];
-    let mut z = [0.0f32; 4];
-    for l in 0..4 {
-        let b = [
-            e[0][l] as f32 * tri.inv_area,
-            e[1][l] as f32 * tri.inv_area,
-            e[2][l] as f32 * tri.inv_area,
-        ];
-        z[l] = b[0] * tri.z[0] + b[1] * tri.z[1] + b[2] * tri.z[2];
-        bary[l] = b;
-    }
+    let (bary, z) = lane_depths(tri, e);
     if S::DEPTH_TEST {
         for l in 0..4 {
             if mask & (1 << l) != 0 {
@@ -150,46 +194,23 @@ pub fn shade_quad<S: Shader>(
             return 0;
         }
     }
-    // Perspective-correct varyings: interpolate attr/w and 1/w, divide.
-    let mut quad = Quad {
-        vary: [[0.0; MAX_VARYINGS]; 4],
-    };
-    if S::VARYINGS > 0 {
-        for l in 0..4 {
-            let p = [
-                bary[l][0] * tri.inv_w[0],
-                bary[l][1] * tri.inv_w[1],
-                bary[l][2] * tri.inv_w[2],
-            ];
-            let r = 1.0 / (p[0] + p[1] + p[2]);
-            let lerp = |k: usize| (p[0] * tri.vary[0][k] + p[1] * tri.vary[1][k] + p[2] * tri.vary[2][k]) * r;
-            if mask & (1 << l) != 0 {
-                for k in 0..S::VARYINGS {
-                    quad.vary[l][k] = lerp(k);
-                }
-            } else {
-                for k in S::DERIVATIVES {
-                    quad.vary[l][k] = lerp(k);
-                }
-            }
-        }
-    }
+    let quad = interpolate::<S>(tri, &bary, mask);
+    let frags: [Fragment<'_>; 4] = core::array::from_fn(|l| Fragment {
+        quad: &quad,
+        lane: l,
+        x: qx + LANE_DX[l],
+        y: qy + LANE_DY[l],
+        depth: z[l],
+        front: tri.front,
+    });
+    let colors = shader.fragment_quad(&frags, mask);
     let mut shaded = 0;
     for l in 0..4 {
         if mask & (1 << l) == 0 {
             continue;
         }
-        let (x, y) = (qx + LANE_DX[l], qy + LANE_DY[l]);
-        let frag = Fragment {
-            quad: &quad,
-            lane: l,
-            x,
-            y,
-            depth: z[l],
-            front: tri.front,
-        };
-        let c = shader.fragment(&frag);
-        let i = target.index(x, y);
+        let c = colors[l];
+        let i = target.index(frags[l].x, frags[l].y);
         match S::BLEND {
             Blend::Replace => target.color[i] = c,
             Blend::Add => target.color[i] += c,

@@ -76,6 +76,11 @@ pub trait Shader: Sync {
     const DERIVATIVES: core::ops::Range<usize> = 0..0;
     /// Whether fragments are depth-tested (LESS) and write depth.
     const DEPTH_TEST: bool = true;
+    /// Whether to shade each visible pixel once, after a visibility pass over the tile
+    /// (`tile::deferred`), instead of shading every fragment that passes the depth test as it
+    /// comes. The image is the same either way; deferring pays when a fragment costs more than
+    /// finding and re-interpolating it (per-pixel lighting, the fabric), not for Gouraud.
+    const DEFERRED: bool = false;
     const BLEND: Blend = Blend::Replace;
     const ENCODING: Encoding = Encoding::Srgb;
 
@@ -83,6 +88,19 @@ pub trait Shader: Sync {
     fn vertex(&self, v: &Self::Vertex) -> ClipVertex;
     /// Colour of one covered pixel. Called only for pixels that pass the depth test.
     fn fragment(&self, f: &Fragment<'_>) -> Vec3;
+    /// Colours of the lanes of one quad in `mask` (the others are ignored): what the
+    /// rasterizer calls. A shader may override it to evaluate the four lanes together (in SIMD
+    /// lanes); each lane must then equal [`Shader::fragment`] bit for bit.
+    #[inline]
+    fn fragment_quad(&self, f: &[Fragment<'_>; 4], mask: u32) -> [Vec3; 4] {
+        core::array::from_fn(|l| {
+            if mask & (1 << l) != 0 {
+                self.fragment(&f[l])
+            } else {
+                Vec3::ZERO
+            }
+        })
+    }
     /// The colour buffer's initial value.
     fn clear_color(&self) -> Vec3;
     /// Maps the accumulated colour to the value that is encoded (default: unchanged).

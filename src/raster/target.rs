@@ -8,10 +8,15 @@ use glam::Vec3;
 /// not to 1) lets a surface exactly on the far plane pass the LESS test.
 pub const DEPTH_CLEAR: f32 = f32::INFINITY;
 
+/// The triangle id of a pixel no triangle covers (see [`Buffers::ids`]).
+pub const NO_TRIANGLE: u32 = u32::MAX;
+
 /// Colour and depth of a window of the frame (a tile, or the whole frame for the oracle).
 pub struct Buffers {
     pub color: Vec<Vec3>,
     pub depth: Vec<f32>,
+    /// The visible triangle of each pixel (deferred tiles only; see `tile`).
+    pub ids: Vec<u32>,
 }
 
 impl Buffers {
@@ -19,18 +24,24 @@ impl Buffers {
         Buffers {
             color: vec![clear; pixels],
             depth: vec![DEPTH_CLEAR; pixels],
+            ids: Vec::new(),
         }
     }
 
-    /// Clears the first `pixels` entries for a new window, growing the buffers if needed; the
-    /// tiled path keeps one `Buffers` per worker and reuses it for every tile it draws.
-    pub fn reset(&mut self, pixels: usize, clear: Vec3) {
+    /// Clears the first `pixels` entries for a new window (and the triangle ids, with `ids`),
+    /// growing the buffers if needed; the tiled path keeps one `Buffers` per worker and reuses
+    /// it for every tile it draws.
+    pub fn reset(&mut self, pixels: usize, clear: Vec3, ids: bool) {
         if self.color.len() < pixels {
             self.color.resize(pixels, clear);
             self.depth.resize(pixels, DEPTH_CLEAR);
         }
         self.color[..pixels].fill(clear);
         self.depth[..pixels].fill(DEPTH_CLEAR);
+        if ids {
+            self.ids.clear();
+            self.ids.resize(pixels, NO_TRIANGLE);
+        }
     }
 }
 

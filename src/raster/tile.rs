@@ -6,10 +6,10 @@
 //! is the same for any thread count and any (even) tile size.
 
 use super::bin::{Grid, TileRect};
-use super::fragment::{self, Target};
+use super::fragment::{self, Fragment, Quad, Target};
 use super::setup::{Batch, Triangle};
-use super::target::{Buffers, resolve_row};
-use super::{RasterConfig, Shader};
+use super::target::{Buffers, NO_TRIANGLE, resolve_row};
+use super::{Blend, MAX_VARYINGS, RasterConfig, Shader};
 use rayon::prelude::*;
 use std::sync::Mutex;
 
@@ -98,10 +98,28 @@ pub fn render<S: Shader>(
     (img, shaded)
 }
 
+/// Whether shader `S`'s tiles are drawn deferred (if it asks, [`Shader::DEFERRED`]): with a
+/// LESS depth test and no blending, a
+/// pixel ends up showing the last triangle that passed its depth test, so the tile can first
+/// find that triangle for every pixel (the visibility pass) and then shade each visible pixel
+/// once, four at a time whatever triangles they belong to. The test sequence is the forward
+/// path's, so the winner, its depth and the fragment it is shaded with are the same bits.
+const fn deferred<S: Shader>() -> bool {
+    S::DEFERRED && S::DEPTH_TEST && matches!(S::BLEND, Blend::Replace)
+}
+
+/// A visible triangle's id in the visibility pass: its batch in the high bits, its index in
+/// the batch in the low ones. A batch holds at most `CHUNK` × 7 triangles (a triangle clipped
+/// by all six planes has at most nine vertices), far below 2^20.
+const TRI_BITS: u32 = 20;
+/// More batches than the ids can name (over 8M input triangles) are drawn forward.
+const MAX_BATCHES: usize = 1 << (32 - TRI_BITS - 1);
+
 /// Draws tile `t`'s triangles into `buf` (row-major within the tile): the batches in order,
 /// each batch's list in order, which is submission order.
 fn render_tile<S: Shader>(shader: &S, batches: &[Batch], t: usize, rect: TileRect, buf: &mut Buffers) -> u64 {
-    buf.reset(rect.width() * rect.height(), shader.clear_color());
+    let defer = deferred::<S>() && batches.len() <= MAX_BATCHES;
+    buf.reset(rect.width() * rect.height(), shader.clear_color(), defer);
     let mut target = Target {
         color: &mut buf.color,
         depth: &mut buf.depth,
@@ -109,18 +127,132 @@ fn render_tile<S: Shader>(shader: &S, batches: &[Batch], t: usize, rect: TileRec
         y0: rect.y0,
         stride: rect.width(),
     };
+    if defer {
+        visibility(batches, t, rect, &mut target, &mut buf.ids);
+        return shade_visible(shader, batches, rect, &mut target, &buf.ids);
+    }
     let mut shaded = 0;
     for b in batches {
         for &i in &b.bins.lists[t] {
-            shaded += raster_triangle(shader, &b.tris[i as usize], rect, &mut target);
+            let tri = &b.tris[i as usize];
+            walk(tri, rect, |qx, qy, e, mask| {
+                shaded += fragment::shade_quad(shader, tri, qx, qy, e, mask, &mut target);
+            });
         }
     }
     shaded
 }
 
-/// Walks the part of a triangle's bounding box inside `rect` in 2×2 quads.
+/// The visibility pass: the forward path's LESS depth test, recording which triangle passed
+/// last at each pixel instead of shading it.
+fn visibility(batches: &[Batch], t: usize, rect: TileRect, target: &mut Target<'_>, ids: &mut [u32]) {
+    for (bi, b) in batches.iter().enumerate() {
+        for &i in &b.bins.lists[t] {
+            debug_assert!(i < 1 << TRI_BITS);
+            let id = (bi as u32) << TRI_BITS | i;
+            let tri = &b.tris[i as usize];
+            walk(tri, rect, |qx, qy, e, mask| {
+                let (_, z) = fragment::lane_depths(tri, e);
+                for l in 0..4 {
+                    if mask & (1 << l) != 0 {
+                        let px = target.index(qx + fragment::LANE_DX[l], qy + fragment::LANE_DY[l]);
+                        if z[l] < target.depth[px] {
+                            target.depth[px] = z[l];
+                            ids[px] = id;
+                        }
+                    }
+                }
+            });
+        }
+    }
+}
+
+/// The shading pass: every visible pixel once, in batches of four for
+/// [`Shader::fragment_quad`]. Each pixel brings its own quad (its lane with every varying,
+/// the others with the derivative varyings), interpolated from its triangle exactly as the
+/// forward path interpolates it.
+fn shade_visible<S: Shader>(
+    shader: &S,
+    batches: &[Batch],
+    rect: TileRect,
+    target: &mut Target<'_>,
+    ids: &[u32],
+) -> u64 {
+    struct Pending {
+        px: usize,
+        x: i32,
+        y: i32,
+        lane: usize,
+        depth: f32,
+        front: bool,
+    }
+    let mut quads: [Quad; 4] = core::array::from_fn(|_| Quad {
+        vary: [[0.0; MAX_VARYINGS]; 4],
+    });
+    let mut meta: [Pending; 4] = core::array::from_fn(|_| Pending {
+        px: 0,
+        x: 0,
+        y: 0,
+        lane: 0,
+        depth: 0.0,
+        front: true,
+    });
+    let flush = |quads: &[Quad; 4], meta: &[Pending; 4], n: usize, color: &mut [glam::Vec3]| {
+        let frags: [Fragment<'_>; 4] = core::array::from_fn(|k| {
+            Fragment::new(
+                &quads[k],
+                meta[k].lane,
+                meta[k].x,
+                meta[k].y,
+                meta[k].depth,
+                meta[k].front,
+            )
+        });
+        let c = shader.fragment_quad(&frags, (1u32 << n) - 1);
+        for k in 0..n {
+            color[meta[k].px] = c[k];
+        }
+    };
+    let mut n = 0;
+    let mut shaded = 0;
+    for y in rect.y0..rect.y1 {
+        for x in rect.x0..rect.x1 {
+            let px = target.index(x, y);
+            let id = ids[px];
+            if id == NO_TRIANGLE {
+                continue;
+            }
+            let tri = &batches[(id >> TRI_BITS) as usize].tris[(id & ((1 << TRI_BITS) - 1)) as usize];
+            let lane = (x & 1) as usize | ((y & 1) as usize) << 1;
+            let e = fragment::edges_at(tri, x & !1, y & !1);
+            let (bary, z) = fragment::lane_depths(tri, &e);
+            quads[n] = fragment::interpolate::<S>(tri, &bary, 1 << lane);
+            meta[n] = Pending {
+                px,
+                x,
+                y,
+                lane,
+                depth: z[lane],
+                front: tri.front,
+            };
+            n += 1;
+            shaded += 1;
+            if n == 4 {
+                flush(&quads, &meta, n, target.color);
+                n = 0;
+            }
+        }
+    }
+    if n > 0 {
+        flush(&quads, &meta, n, target.color);
+    }
+    shaded
+}
+
+/// Walks the part of a triangle's bounding box inside `rect` in 2×2 quads, handing `quad` the
+/// top-left pixel, the edge values and the coverage mask of each quad that covers a pixel.
 #[inline]
-fn raster_triangle<S: Shader>(shader: &S, tri: &Triangle, rect: TileRect, target: &mut Target<'_>) -> u64 {
+fn walk(tri: &Triangle, rect: TileRect, mut quad: impl FnMut(i32, i32, &[[i64; 4]; 3], u32)) {
     // Quads are aligned to even pixel coordinates everywhere, so tile origins (multiples of an
     // even tile size) never split one.
     let x0 = tri.x0.max(rect.x0) & !1;
@@ -129,7 +261,6 @@ fn raster_triangle<S: Shader>(shader: &S, tri: &Triangle, rect: TileRect, target
     let y1 = tri.y1.min(rect.y1 - 1);
     let [e0, e1, e2] = tri.edges;
     let mut row = [e0.at(x0, y0), e1.at(x0, y0), e2.at(x0, y0)];
-    let mut shaded = 0;
     let mut qy = y0;
     while qy <= y1 {
         let mut e = row;
@@ -149,7 +280,7 @@ fn raster_triangle<S: Shader>(shader: &S, tri: &Triangle, rect: TileRect, target
                 mask &= 0b0011;
             }
             if mask != 0 {
-                shaded += fragment::shade_quad(shader, tri, qx, qy, &lanes, mask, target);
+                quad(qx, qy, &lanes, mask);
             }
             e = [e[0] + 2 * e0.a, e[1] + 2 * e1.a, e[2] + 2 * e2.a];
             qx += 2;
@@ -157,5 +288,4 @@ fn raster_triangle<S: Shader>(shader: &S, tri: &Triangle, rect: TileRect, target
         row = [row[0] + 2 * e0.b, row[1] + 2 * e1.b, row[2] + 2 * e2.b];
         qy += 2;
     }
-    shaded
 }

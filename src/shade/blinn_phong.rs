@@ -33,14 +33,47 @@ impl From<&Material> for BlinnPhong {
 /// Outgoing radiance towards `v` at `p` with unit normal `n`.
 #[inline]
 pub fn shade(u: &Uniforms, m: &BlinnPhong, p: Vec3, n: Vec3, v: Vec3) -> Vec3 {
-    let mut c = u.ambient * m.albedo;
+    shade_lanes(u, m, [p], [n], [v], [true])[0]
+}
+
+/// [`shade`] for the `active` ones of `N` points at once: the same expressions lane by lane,
+/// with the one costly call, `pow`, made once for all lanes ([`math::pow::pow_lanes`], SIMD).
+/// Each lane equals the one-lane result bit for bit; inactive lanes return the ambient term.
+#[inline]
+pub fn shade_lanes<const N: usize>(
+    u: &Uniforms,
+    m: &BlinnPhong,
+    p: [Vec3; N],
+    n: [Vec3; N],
+    v: [Vec3; N],
+    active: [bool; N],
+) -> [Vec3; N] {
+    let mut c = [u.ambient * m.albedo; N];
     for l in &u.lights {
-        let (ldir, e) = u.incident(l, p);
-        let ndl = n.dot(ldir);
-        if ndl > 0.0 {
-            let h = (ldir + v).normalize_or_zero();
-            let ndh = n.dot(h).max(0.0);
-            c += e * (m.albedo * ndl + m.specular * math::pow(ndh, m.shininess));
+        let mut ndl = [0.0; N];
+        let mut e = [Vec3::ZERO; N];
+        // Unlit lanes raise ½ to the shininess: a dummy on pow's fast path, never used.
+        let mut ndh = [0.5; N];
+        for i in 0..N {
+            if !active[i] {
+                continue;
+            }
+            let (ldir, radiance) = u.incident(l, p[i]);
+            (ndl[i], e[i]) = (n[i].dot(ldir), radiance);
+            if ndl[i] > 0.0 {
+                let h = (ldir + v[i]).normalize_or_zero();
+                ndh[i] = n[i].dot(h).max(0.0);
+            }
+        }
+        let lit = ndl.map(|d| d > 0.0);
+        if !lit.contains(&true) {
+            continue;
+        }
+        let spec = math::pow::pow_lanes(ndh, [m.shininess; N]);
+        for i in 0..N {
+            if lit[i] {
+                c[i] += e[i] * (m.albedo * ndl[i] + m.specular * spec[i]);
+            }
         }
     }
     c
@@ -86,6 +119,7 @@ pub struct Phong {
 impl Shader for Phong {
     type Vertex = Vertex;
     const VARYINGS: usize = 6;
+    const DEFERRED: bool = true;
 
     fn vertex(&self, v: &Vertex) -> crate::raster::ClipVertex {
         let mut out = self.u.clip(v);
@@ -100,6 +134,22 @@ impl Shader for Phong {
         let n = facing_normal(f.vec3(3), f.front);
         let v = (self.u.eye - p).normalize_or_zero();
         shade(&self.u, &self.m, p, n, v)
+    }
+
+    /// The four lanes in one [`shade_lanes`] call.
+    #[inline]
+    fn fragment_quad(&self, f: &[Fragment<'_>; 4], mask: u32) -> [Vec3; 4] {
+        let p = f.each_ref().map(|f| f.vec3(0));
+        let n = f.each_ref().map(|f| facing_normal(f.vec3(3), f.front));
+        let v = p.map(|p| (self.u.eye - p).normalize_or_zero());
+        shade_lanes(
+            &self.u,
+            &self.m,
+            p,
+            n,
+            v,
+            core::array::from_fn(|l| mask & (1 << l) != 0),
+        )
     }
 
     fn clear_color(&self) -> Vec3 {

@@ -94,6 +94,7 @@ impl<const LOOK: u8> Shader for FabricShader<LOOK> {
     type Vertex = Vertex;
     const VARYINGS: usize = 12;
     const DERIVATIVES: core::ops::Range<usize> = UV..UV + 2;
+    const DEFERRED: bool = true;
     const ENCODING: Encoding = if LOOK == ANISO || LOOK == FULL {
         Encoding::Srgb
     } else {
