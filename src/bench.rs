@@ -110,8 +110,9 @@ impl<'a> Runner<'a> {
             3 => render::run_with(p, &FabricShader::<{ fab::FULL }> { u, model }, mesh, cfg, &opts),
             _ => render::run_with(p, &Unshaded { u }, mesh, cfg, &opts),
         });
-        let t = &self.pipeline.times;
+        let t = self.pipeline.times;
         let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
+        self.pipeline.recycle(r.image);
         (
             r.seconds,
             r.stats.pixels_shaded,

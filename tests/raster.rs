@@ -290,7 +290,8 @@ fn facing_and_culling() {
 #[test]
 fn a_reused_pipeline_draws_what_a_fresh_one_draws() {
     // Alternate frame sizes, tile sizes and meshes through one Pipeline: its kept buffers
-    // (clip vertices, triangle chunks, tile lists) must never leak into the next frame.
+    // (clip vertices, triangle chunks, tile lists, tile buffers, the recycled image) must never
+    // leak into the next frame.
     let big: Vec<Px> = (0..40)
         .map(|k| px(snap(3.0 + (k * 7 % 50) as f32), snap(2.0 + (k * 13 % 45) as f32)))
         .collect();
@@ -307,9 +308,12 @@ fn a_reused_pipeline_draws_what_a_fresh_one_draws() {
                 h: h as f32,
             };
             let (fresh, fs) = raster::draw(&s, verts, tris, &cfg(w, h, tile));
-            let (reused, rs) = p.draw(&s, verts, tris, &cfg(w, h, tile));
-            assert_eq!(fresh, reused, "round {round}, {w}x{h}");
-            assert_eq!(fs, rs);
+            for again in 0..2 {
+                let (reused, rs) = p.draw(&s, verts, tris, &cfg(w, h, tile));
+                assert_eq!(fresh, reused, "round {round}, {w}x{h}, frame {again}");
+                assert_eq!(fs, rs);
+                p.recycle(reused);
+            }
         }
     }
 }

@@ -41,10 +41,15 @@ fn keep(x: f32, mask: u32) -> f32 {
     f32::from_bits(x.to_bits() & mask)
 }
 
-/// Applies `f` to each lane.
+/// Applies `f` to each lane. A plain loop over an initialised array: `array::from_fn`'s
+/// `MaybeUninit` plumbing survives optimisation at one lane and costs more than the pow.
 #[inline(always)]
-fn each<T: Copy, const N: usize>(f: impl FnMut(usize) -> T) -> [T; N] {
-    core::array::from_fn(f)
+fn each<T: Copy + Default, const N: usize>(mut f: impl FnMut(usize) -> T) -> [T; N] {
+    let mut out = [T::default(); N];
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = f(i);
+    }
+    out
 }
 
 /// `x^y` lane by lane, each lane equal to `libm::powf(x[i], y[i])`.

@@ -142,6 +142,14 @@ pub fn interpolate<S: Shader>(tri: &Triangle, bary: &[[f32; 3]; 4], shaded: u32)
     let mut quad = Quad {
         vary: [[0.0; MAX_VARYINGS]; 4],
     };
+    interpolate_into::<S>(tri, bary, shaded, &mut quad);
+    quad
+}
+
+/// [`interpolate`] into an existing quad, leaving the slots it does not need as they were (no
+/// shader reads them), so that the deferred path neither clears nor copies 256-byte quads.
+#[inline(always)]
+pub fn interpolate_into<S: Shader>(tri: &Triangle, bary: &[[f32; 3]; 4], shaded: u32, quad: &mut Quad) {
     if S::VARYINGS > 0 {
         for l in 0..4 {
             let p = [
@@ -162,7 +170,6 @@ pub fn interpolate<S: Shader>(tri: &Triangle, bary: &[[f32; 3]; 4], shaded: u32)
             }
         }
     }
-    quad
 }
 
 /// Depth-tests, interpolates, shades and writes the covered lanes (`mask`) of the quad whose

@@ -212,11 +212,19 @@ pub struct Pipeline {
     clip: Vec<ClipVertex>,
     batches: Vec<setup::Batch>,
     scratch: tile::Scratch,
+    /// An image handed back by [`Pipeline::recycle`], drawn into by the next frame.
+    spare: Option<image::RgbImage>,
     /// How long each stage of the last frame took.
     pub times: StageTimes,
 }
 
 impl Pipeline {
+    /// Hands back a frame the caller is done with, so that the next frame of the same size
+    /// writes into it instead of allocating (and faulting in) a new image.
+    pub fn recycle(&mut self, image: image::RgbImage) {
+        self.spare = Some(image);
+    }
+
     /// Draws a frame, in the current rayon thread pool.
     pub fn draw<S: Shader>(
         &mut self,
@@ -230,7 +238,7 @@ impl Pipeline {
         let t1 = std::time::Instant::now();
         let mut stats = setup::run_binned::<S>(&self.clip, triangles, cfg, &mut self.batches, true);
         let t2 = std::time::Instant::now();
-        let (img, shaded) = tile::render(shader, &self.batches, cfg, &mut self.scratch);
+        let (img, shaded) = tile::render(shader, &self.batches, cfg, &mut self.scratch, self.spare.take());
         let t3 = std::time::Instant::now();
         self.times = StageTimes {
             vertex: t1 - t0,

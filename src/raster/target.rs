@@ -28,15 +28,18 @@ impl Buffers {
         }
     }
 
-    /// Clears the first `pixels` entries for a new window (and the triangle ids, with `ids`),
-    /// growing the buffers if needed; the tiled path keeps one `Buffers` per worker and reuses
-    /// it for every tile it draws.
-    pub fn reset(&mut self, pixels: usize, clear: Vec3, ids: bool) {
+    /// Clears the first `pixels` entries for a new window, growing the buffers if needed; the
+    /// tiled path keeps one `Buffers` per worker and reuses it for every tile it draws. With
+    /// `color` false the colours are left as they are (the caller resolves unwritten pixels
+    /// from the depth, see [`resolve_row`]); with `ids` the triangle ids are cleared too.
+    pub fn reset(&mut self, pixels: usize, clear: Vec3, color: bool, ids: bool) {
         if self.color.len() < pixels {
             self.color.resize(pixels, clear);
             self.depth.resize(pixels, DEPTH_CLEAR);
         }
-        self.color[..pixels].fill(clear);
+        if color {
+            self.color[..pixels].fill(clear);
+        }
         self.depth[..pixels].fill(DEPTH_CLEAR);
         if ids {
             self.ids.clear();
@@ -62,14 +65,22 @@ pub fn resolve_pixel<S: Shader>(shader: &S, c: Vec3) -> [u8; 3] {
 /// Resolves a row of pixels into `dst` (3 bytes each). Neighbouring pixels are often equal (the
 /// background, flat debug colours), so the last encoded value is remembered: a cache of a pure
 /// function keyed on the exact bits, so the bytes are those of [`resolve_pixel`].
+///
+/// With `unwritten = Some((depth, clear))` a pixel whose depth is still [`DEPTH_CLEAR`] is the
+/// clear colour whatever its colour entry holds: with a LESS test every written pixel has a
+/// finite depth (z/w ≤ 1 after clipping), so the colour buffer need not be cleared.
 #[inline]
-pub fn resolve_row<S: Shader>(shader: &S, src: &[Vec3], dst: &mut [u8]) {
+pub fn resolve_row<S: Shader>(shader: &S, src: &[Vec3], unwritten: Option<(&[f32], Vec3)>, dst: &mut [u8]) {
     let mut last_key = None;
     let mut last = [0u8; 3];
-    for (c, out) in src.iter().zip(dst.chunks_exact_mut(3)) {
+    for (i, out) in dst.chunks_exact_mut(3).enumerate() {
+        let c = match unwritten {
+            Some((depth, clear)) if depth[i] == DEPTH_CLEAR => clear,
+            _ => src[i],
+        };
         let key = c.to_array().map(f32::to_bits);
         if last_key != Some(key) {
-            last = resolve_pixel(shader, *c);
+            last = resolve_pixel(shader, c);
             last_key = Some(key);
         }
         out.copy_from_slice(&last);

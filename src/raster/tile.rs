@@ -67,11 +67,17 @@ pub fn render<S: Shader>(
     batches: &[Batch],
     cfg: &RasterConfig,
     scratch: &mut Scratch,
+    spare: Option<image::RgbImage>,
 ) -> (image::RgbImage, u64) {
     let grid = Grid::new(cfg);
     scratch.prepare(rayon::current_num_threads());
     let scratch = &*scratch;
-    let mut img = image::RgbImage::new(cfg.width, cfg.height);
+    // Every byte is overwritten (the tiles partition the frame), so a recycled image of the
+    // right size needs no clearing.
+    let mut img = match spare {
+        Some(img) if img.dimensions() == (cfg.width, cfg.height) => img,
+        _ => image::RgbImage::new(cfg.width, cfg.height),
+    };
     let canvas = {
         let bytes: &mut [u8] = &mut img;
         Canvas {
@@ -87,10 +93,12 @@ pub fn render<S: Shader>(
             let rect = grid.rect(t);
             let mut buf = scratch.worker();
             let shaded = render_tile(shader, batches, t, rect, &mut buf);
+            let w = rect.width();
             for y in 0..rect.height() {
-                let src = &buf.color[y * rect.width()..(y + 1) * rect.width()];
+                let row = y * w..(y + 1) * w;
+                let unwritten = uncleared::<S>().then(|| (&buf.depth[row.clone()], shader.clear_color()));
                 // SAFETY: task `t` is the only one that draws tile `t`.
-                resolve_row(shader, src, unsafe { canvas.row(rect, y) });
+                resolve_row(shader, &buf.color[row], unwritten, unsafe { canvas.row(rect, y) });
             }
             shaded
         })
@@ -105,7 +113,14 @@ pub fn render<S: Shader>(
 /// once, four at a time whatever triangles they belong to. The test sequence is the forward
 /// path's, so the winner, its depth and the fragment it is shaded with are the same bits.
 const fn deferred<S: Shader>() -> bool {
-    S::DEFERRED && S::DEPTH_TEST && matches!(S::BLEND, Blend::Replace)
+    S::DEFERRED && uncleared::<S>()
+}
+
+/// Whether shader `S`'s colour buffer is left uncleared: with a LESS depth test and no blending,
+/// a pixel is written exactly when its depth drops below [`super::target::DEPTH_CLEAR`], so the
+/// resolve can tell unwritten pixels by their depth and skip a 12-byte fill per pixel.
+const fn uncleared<S: Shader>() -> bool {
+    S::DEPTH_TEST && matches!(S::BLEND, Blend::Replace)
 }
 
 /// A visible triangle's id in the visibility pass: its batch in the high bits, its index in
@@ -119,7 +134,12 @@ const MAX_BATCHES: usize = 1 << (32 - TRI_BITS - 1);
 /// each batch's list in order, which is submission order.
 fn render_tile<S: Shader>(shader: &S, batches: &[Batch], t: usize, rect: TileRect, buf: &mut Buffers) -> u64 {
     let defer = deferred::<S>() && batches.len() <= MAX_BATCHES;
-    buf.reset(rect.width() * rect.height(), shader.clear_color(), defer);
+    buf.reset(
+        rect.width() * rect.height(),
+        shader.clear_color(),
+        !uncleared::<S>(),
+        defer,
+    );
     let mut target = Target {
         color: &mut buf.color,
         depth: &mut buf.depth,
@@ -226,7 +246,7 @@ fn shade_visible<S: Shader>(
             let lane = (x & 1) as usize | ((y & 1) as usize) << 1;
             let e = fragment::edges_at(tri, x & !1, y & !1);
             let (bary, z) = fragment::lane_depths(tri, &e);
-            quads[n] = fragment::interpolate::<S>(tri, &bary, 1 << lane);
+            fragment::interpolate_into::<S>(tri, &bary, 1 << lane, &mut quads[n]);
             meta[n] = Pending {
                 px,
                 x,
