@@ -6,6 +6,7 @@
 //! function in woven goes through this module, which forwards to the pure-Rust `libm` crate.
 //! Nothing here may use `mul_add`: a fused multiply-add rounds once instead of twice.
 
+pub mod lanes;
 pub mod pow;
 
 /// `x^y`: libm's `powf`, bit for bit (the same bits on every platform), computed by

@@ -18,6 +18,7 @@
 pub mod brdf;
 pub mod deform;
 pub mod filter;
+pub mod lanes;
 pub mod mdf;
 pub mod model;
 pub mod noise;

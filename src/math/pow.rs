@@ -12,6 +12,8 @@
 //! falls back to `libm::powf` itself, so the function equals libm's for every input.
 //! `tests::matches_libm_everywhere` checks this on exhaustive and random inputs.
 
+use super::lanes::each;
+
 // libm's constants, by bit pattern so that they are exactly libm's.
 const BP: [f32; 2] = [1.0, 1.5];
 const DP_H: [f32; 2] = [0.0, f32::from_bits(0x3f15_c000)];
@@ -39,17 +41,6 @@ const CP_L: f32 = f32::from_bits(0xb8f6_23c6);
 #[inline(always)]
 fn keep(x: f32, mask: u32) -> f32 {
     f32::from_bits(x.to_bits() & mask)
-}
-
-/// Applies `f` to each lane. A plain loop over an initialised array: `array::from_fn`'s
-/// `MaybeUninit` plumbing survives optimisation at one lane and costs more than the pow.
-#[inline(always)]
-fn each<T: Copy + Default, const N: usize>(mut f: impl FnMut(usize) -> T) -> [T; N] {
-    let mut out = [T::default(); N];
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = f(i);
-    }
-    out
 }
 
 /// `x^y` lane by lane, each lane equal to `libm::powf(x[i], y[i])`.

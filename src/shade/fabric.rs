@@ -9,6 +9,7 @@
 use super::{Uniforms, facing_normal};
 use crate::fabric::model::{Model, Point};
 use crate::fabric::{Yarn, filter, noise};
+use crate::math::lanes::{V3, each};
 use crate::mesh::Vertex;
 use crate::raster::{ClipVertex, Encoding, Fragment, Shader};
 use glam::Vec3;
@@ -85,6 +86,66 @@ impl<const LOOK: u8> FabricShader<LOOK> {
     }
 }
 
+impl<const LOOK: u8> FabricShader<LOOK> {
+    /// [`Self::lit`] of [`Self::point`] for four fragments at once: the frame, the model
+    /// ([`crate::fabric::lanes`]) and the lights in lanes, each lane equal to
+    /// [`Shader::fragment`] bit for bit. Lanes whose band reaches the far field, a rare and
+    /// costlier case, are handed to the scalar path.
+    #[inline]
+    fn lit_lanes(&self, f: &[Fragment<'_>; 4], mask: u32) -> [Vec3; 4] {
+        let g = &self.model.grid;
+        let u = each(|i| f[i].get(UV));
+        let v = each(|i| f[i].get(UV + 1));
+        let cells = each(|i| {
+            let f = &f[i];
+            filter::cells_per_pixel(f.ddx(UV), f.ddx(UV + 1), f.ddy(UV), f.ddy(UV + 1), g.ends, g.picks)
+        });
+        let pt = self.model.points(u, v, cells, Self::FULL_MODEL);
+
+        // Frame::at
+        let geo = V3::from_vecs(each(|i| f[i].vec3(N))).normalize_or_zero();
+        let n = geo.normalize_or_zero();
+        let back = each(|i| !f[i].front);
+        let n = V3::select(back, n.scale([-1.0; 4]), n);
+        let t4 = V3::from_vecs(each(|i| f[i].vec3(T)));
+        let t = (t4 - geo.scale(geo.dot(t4))).normalize_or_zero();
+        let b = geo
+            .cross(t)
+            .scale(each(|i| if f[i].get(T + 3) < 0.0 { -1.0 } else { 1.0 }));
+        let local = |d: V3<4>| V3::new(d.dot(t), d.dot(b), d.dot(n));
+
+        let pos = V3::from_vecs(each(|i| f[i].vec3(P)));
+        let k2 = local((V3::splat(self.u.eye) - pos).normalize_or_zero());
+        let mut c = V3::splat(self.u.ambient) * pt.color.scale(pt.ao);
+        for l in &self.u.lights {
+            let (dir, e) = if l.point {
+                let d = V3::splat(l.v) - pos;
+                let dd = d.dot(d);
+                let r2 = each(|i| dd[i].max(1e-12));
+                (d.div_each(each(|i| r2[i].sqrt())), V3::splat(l.radiance).div_each(r2))
+            } else {
+                (V3::splat(l.v), V3::splat(l.radiance))
+            };
+            let k1 = local(dir);
+            let lit = each(|i| k1.z[i] > 0.0);
+            if !lit.contains(&true) {
+                continue;
+            }
+            let add = self.model.brdf_near(&pt, k1, k2) * e.scale(k1.z);
+            c = V3::select(lit, c + add, c);
+        }
+        each(|i| {
+            if mask & (1 << i) == 0 {
+                Vec3::ZERO
+            } else if pt.mix[i] > 0.0 {
+                self.fragment(&f[i])
+            } else {
+                c.lane(i)
+            }
+        })
+    }
+}
+
 /// The `yarn` view's colours: warp amber, weft blue, gap black, each thread's shade varying
 /// with its index so single threads can be followed.
 pub const WARP_VIEW: Vec3 = Vec3::new(0.95, 0.6, 0.15);
@@ -137,11 +198,153 @@ impl<const LOOK: u8> Shader for FabricShader<LOOK> {
         }
     }
 
+    /// The lit looks (`aniso`, `fabric`) shade four pixels in lanes ([`Self::lit_lanes`]);
+    /// the debug views one by one.
+    #[inline]
+    fn fragment_quad(&self, f: &[Fragment<'_>; 4], mask: u32) -> [Vec3; 4] {
+        if LOOK == ANISO || LOOK == FULL {
+            self.lit_lanes(f, mask)
+        } else {
+            core::array::from_fn(|l| {
+                if mask & (1 << l) != 0 {
+                    self.fragment(&f[l])
+                } else {
+                    Vec3::ZERO
+                }
+            })
+        }
+    }
+
     fn clear_color(&self) -> Vec3 {
         if Self::ENCODING == Encoding::Srgb {
             self.u.background
         } else {
             Vec3::splat(0.08)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fabric::params::{FabricParams, PRESETS};
+    use crate::raster::MAX_VARYINGS;
+    use crate::raster::fragment::Quad;
+    use crate::scene::Scene;
+
+    /// A fixed-seed xorshift in [0, 1).
+    struct Rng(u32);
+    impl Rng {
+        fn next(&mut self) -> f32 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 17;
+            self.0 ^= self.0 << 5;
+            (self.0 >> 8) as f32 / 16_777_216.0
+        }
+        fn range(&mut self, lo: f32, hi: f32) -> f32 {
+            lo + (hi - lo) * self.next()
+        }
+    }
+
+    /// Random quads near the default scene's cloth: positions in the unit box, unnormalised
+    /// normals and tangents (some zero, some facing away), UV footprints from a tenth of a cell
+    /// to several cells per pixel (the far field), now and then a huge or non-finite UV.
+    fn quad(rng: &mut Rng) -> Quad {
+        let mut q = Quad {
+            vary: [[0.0; MAX_VARYINGS]; 4],
+        };
+        let (u0, v0) = (rng.range(-2.0, 2.0), rng.range(-2.0, 2.0));
+        let step = 10f32.powf(rng.range(-4.0, -1.0));
+        for (l, lane) in q.vary.iter_mut().enumerate() {
+            for x in &mut lane[..10] {
+                *x = rng.range(-1.0, 1.0);
+            }
+            lane[T + 3] = if rng.next() < 0.5 { -1.0 } else { 1.0 };
+            lane[UV] = u0 + step * (l & 1) as f32 * rng.range(0.5, 1.5);
+            lane[UV + 1] = v0 + step * (l >> 1) as f32 * rng.range(0.5, 1.5);
+        }
+        match (rng.next() * 40.0) as u32 {
+            0 => q.vary[1][N..N + 3].copy_from_slice(&[0.0; 3]),
+            1 => q.vary[2][UV] = f32::NAN,
+            2 => q.vary[3][UV + 1] = 3.0e9,
+            _ => {}
+        }
+        q
+    }
+
+    fn check<const LOOK: u8>(params: &FabricParams, name: &str) {
+        let scene = Scene {
+            fabric: params.clone(),
+            ..Scene::default()
+        };
+        let shader = FabricShader::<LOOK> {
+            u: Uniforms::new(&scene),
+            model: Model::new(params),
+        };
+        let mut rng = Rng(0x1234_5678);
+        for n in 0..3000 {
+            let q = quad(&mut rng);
+            let front = n % 3 != 0;
+            let frags: [Fragment<'_>; 4] = core::array::from_fn(|l| Fragment::new(&q, l, 0, 0, 0.5, front));
+            let mask = if n % 5 == 0 { 0b1011 } else { 0b1111 };
+            let lanes = shader.fragment_quad(&frags, mask);
+            for l in 0..4 {
+                if mask & (1 << l) == 0 {
+                    continue;
+                }
+                let want = shader.fragment(&frags[l]);
+                let same = lanes[l].to_array().map(f32::to_bits) == want.to_array().map(f32::to_bits);
+                assert!(
+                    same,
+                    "{name}, look {LOOK}, quad {n}, lane {l}: lanes {} but scalar {want}",
+                    lanes[l]
+                );
+            }
+        }
+    }
+
+    /// The lane path of the lit looks is the scalar model, bit for bit, on every preset and
+    /// with each switch of the model flipped.
+    #[test]
+    fn lanes_equal_the_scalar_model() {
+        for (name, _, preset) in PRESETS {
+            let p = preset();
+            check::<ANISO>(&p, name);
+            check::<FULL>(&p, name);
+        }
+        let base = FabricParams::preset("fig7d").unwrap();
+        let variants = [
+            FabricParams {
+                paper_literal: true,
+                ..base.clone()
+            },
+            FabricParams {
+                ao: false,
+                ..base.clone()
+            },
+            FabricParams {
+                filter: false,
+                ..base.clone()
+            },
+            FabricParams {
+                slub: 0.0,
+                noise: 0.0,
+                ..base.clone()
+            },
+            FabricParams {
+                w_warp: 0.6,
+                w_weft: 0.7,
+                ..base.clone()
+            },
+            // Deformations past the clamp of eq. 3.
+            FabricParams {
+                c_y: 1.0,
+                c_f: 1.0,
+                ..base.clone()
+            },
+        ];
+        for p in &variants {
+            check::<FULL>(p, "fig7d variant");
         }
     }
 }

@@ -1,0 +1,274 @@
+//! The model of [`super::model`] for `N` points at once, in lanes (see [`crate::math::lanes`]):
+//! the fast path of the `aniso` and `fabric` modes. [`super::model`] stays the reference, the
+//! one to read next to the paper; this is the same arithmetic in the same order, with the
+//! branches on the yarn, the clamp and the horizon turned into selects, so that every lane
+//! equals [`Model::point`] and [`Model::brdf`] bit for bit (`tests::lanes_equal_the_model`).
+//!
+//! It covers the near field only: a lane whose band mixes in the far field (`mix > 0`, the
+//! distant cloth of [`super::filter`]) is to be evaluated by the scalar model, which the
+//! caller does.
+
+use super::model::Model;
+use super::weave::Yarn;
+use crate::math::lanes::{V3, each, floor, select};
+use crate::math::pow::pow_lanes;
+use core::f32::consts::PI;
+
+/// [`super::model::Point`] for `N` points, the near-field part of it.
+#[derive(Clone, Copy, Debug)]
+pub struct Points<const N: usize> {
+    pub warp: [bool; N],
+    pub gap: [bool; N],
+    /// The lobe's exponents (turned for the warp, widened by the band).
+    pub ex: [f32; N],
+    pub ey: [f32; N],
+    /// The MDF deformation (eq. 3, clamped).
+    pub d: ([f32; N], [f32; N]),
+    pub ao: [f32; N],
+    pub color: V3<N>,
+    /// The band's far-field weight: lanes with `mix > 0` are not this module's to shade.
+    pub mix: [f32; N],
+}
+
+/// [`super::filter::fade`].
+#[inline(always)]
+fn fade<const N: usize>(x: [f32; N], lo: f32, hi: f32) -> [f32; N] {
+    each(|i| {
+        let t = ((x[i] - lo) / (hi - lo)).clamp(0.0, 1.0);
+        1.0 - t * t * (3.0 - 2.0 * t)
+    })
+}
+
+/// [`super::filter::widen`].
+#[inline(always)]
+fn widen<const N: usize>(e: [f32; N], var: [f32; N]) -> [f32; N] {
+    each(|i| (1.0 / (1.0 / (e[i] + 2.0) + var[i]) - 2.0).max(1e-3))
+}
+
+/// [`super::filter::mean_abs_deformation`].
+#[inline(always)]
+fn mean_abs_deformation<const N: usize>(a: [f32; N], b: [f32; N]) -> [f32; N] {
+    each(|i| {
+        let (a, b) = (a[i], b[i]);
+        let r2 = a * a + b * b;
+        let m = 0.5 * r2.sqrt() * (1.0 + 0.0822 * 2.0 * a * b / r2);
+        if r2 == 0.0 { 0.0 } else { m }
+    })
+}
+
+/// [`super::brdf::pow5`].
+#[inline(always)]
+fn pow5(x: f32) -> f32 {
+    let x2 = x * x;
+    x2 * x2 * x
+}
+
+/// [`super::noise::uniform`] (its hash is integer arithmetic: exact in lanes by nature).
+#[inline(always)]
+fn uniform(warp: bool, index: i64, seed: u32, extra: i64) -> f32 {
+    super::noise::uniform(warp, index, seed, extra)
+}
+
+impl Model {
+    /// [`Model::point`] for `N` points.
+    #[inline]
+    pub fn points<const N: usize>(&self, u: [f32; N], v: [f32; N], cells: [f32; N], full: bool) -> Points<N> {
+        // weave::classify
+        let g = &self.grid;
+        let big_u: [f32; N] = each(|i| u[i] * g.ends);
+        let big_v: [f32; N] = each(|i| v[i] * g.picks);
+        let (fi, fj) = (floor(big_u), floor(big_v));
+        let sigma_u: [f32; N] = each(|i| (2.0 * (big_u[i] - fi[i]) - 1.0) / g.w_warp);
+        let sigma_v: [f32; N] = each(|i| (2.0 * (big_v[i] - fj[i]) - 1.0) / g.w_weft);
+        let end: [i64; N] = each(|i| fi[i] as i64);
+        let pick: [i64; N] = each(|i| fj[i] as i64);
+        let warp_top: [bool; N] = each(|i| self.pattern.warp_up(end[i], pick[i]));
+        let finite: [bool; N] = each(|i| big_u[i].is_finite() && big_v[i].is_finite());
+        let on_warp: [bool; N] = each(|i| sigma_u[i].abs() <= 1.0);
+        let on_weft: [bool; N] = each(|i| sigma_v[i].abs() <= 1.0);
+        let warp: [bool; N] = each(|i| finite[i] && on_warp[i] && (warp_top[i] || !on_weft[i]));
+        let gap: [bool; N] = each(|i| !(warp[i] || finite[i] && on_weft[i]));
+
+        // filter::Band::at
+        let (twist, curvature, mix) = if self.filter {
+            let n_s = self.shape.n_s.max(1.0);
+            (
+                fade(each(|i| cells[i] * n_s), 0.25, 0.5),
+                fade(cells, 0.25, 0.5),
+                each(|i| 1.0 - fade(cells, 0.35, 0.7)[i]),
+            )
+        } else {
+            ([1.0; N], [1.0; N], [0.0; N])
+        };
+
+        // mdf::yarn_lobe
+        let (lx, ly) = (self.lobe.ex, self.lobe.ey);
+        let base_ex = each(|i| if warp[i] { ly } else { lx });
+        let base_ey = each(|i| if warp[i] { lx } else { ly });
+        let yarn_color = V3::select(warp, V3::splat(self.warp_color), V3::splat(self.weft_color));
+        let gap_color = V3::splat(self.gap_albedo);
+        if !full {
+            return Points {
+                warp,
+                gap,
+                ex: base_ex,
+                ey: base_ey,
+                d: ([0.0; N], [0.0; N]),
+                ao: [1.0; N],
+                color: V3::select(gap, gap_color, yarn_color),
+                mix,
+            };
+        }
+
+        // deform::deformation with the band's fading, then deform::clamp
+        let sh = &self.shape;
+        let c_y: [f32; N] = each(|i| sh.c_y * curvature[i]);
+        let c_f: [f32; N] = each(|i| sh.c_f * twist[i]);
+        let twist_at = |i: usize, t: f32| {
+            let x = sh.n_s * t;
+            c_f[i] * (2.0 * (x - floor([x])[0]) - 1.0)
+        };
+        let d0: [f32; N] = each(|i| {
+            if warp[i] {
+                c_y[i] * sigma_u[i]
+            } else {
+                let across = if sh.paper_literal { sigma_u[i] } else { sigma_v[i] };
+                twist_at(i, big_u[i] - sh.s_f * across)
+            }
+        });
+        let d1: [f32; N] = each(|i| {
+            if warp[i] {
+                let across = if sh.paper_literal { sigma_v[i] } else { sigma_u[i] };
+                twist_at(i, big_v[i] - sh.s_f * across)
+            } else {
+                c_y[i] * sigma_v[i]
+            }
+        });
+        let len: [f32; N] = each(|i| (d0[i] * d0[i] + d1[i] * d1[i]).sqrt());
+        let k: [f32; N] = each(|i| 0.99 / len[i]);
+        let long: [bool; N] = each(|i| len[i] > 0.99);
+        let d0 = select(long, each(|i| d0[i] * k[i]), d0);
+        let d1 = select(long, each(|i| d1[i] * k[i]), d1);
+
+        // The variance the fading removed, moved into the lobe (filter::widen_lobe).
+        let (cy, cf) = (sh.c_y, sh.c_f);
+        let var_twist: [f32; N] = each(|i| (cf * cf - c_f[i] * c_f[i]) / 3.0);
+        let var_curv: [f32; N] = each(|i| (cy * cy - c_y[i] * c_y[i]) / 3.0);
+        let vx = select(warp, var_curv, var_twist);
+        let vy = select(warp, var_twist, var_curv);
+        let ex = widen(base_ex, vx);
+        let ey = widen(base_ey, vy);
+
+        // Fig. 6, keeping the mean occlusion of the full deformation when it is faded.
+        let ao = if self.ao {
+            let full_mean = mean_abs_deformation([cf; N], [cy; N]);
+            let faded_mean = mean_abs_deformation(c_f, c_y);
+            each(|i| {
+                let lost = full_mean[i] - faded_mean[i];
+                let occl = (1.0 - (d0[i] * d0[i] + d1[i] * d1[i]).sqrt()).max(0.0);
+                (occl - lost).max(0.0)
+            })
+        } else {
+            [1.0; N]
+        };
+
+        // noise::factor, then its fading with the band.
+        let noise: [f32; N] = each(|i| {
+            let (index, along) = if warp[i] {
+                (end[i], big_v[i])
+            } else {
+                (pick[i], big_u[i])
+            };
+            let mut f = 1.0 + self.noise * (uniform(warp[i], index, self.seed, 0) - 0.5);
+            if self.slub > 0.0 {
+                let t = along * self.slub_freq;
+                let k = floor([t])[0];
+                let s = t - k;
+                let s = s * s * (3.0 - 2.0 * s);
+                let (a, b) = (
+                    uniform(warp[i], index, self.seed, 1 + k as i64),
+                    uniform(warp[i], index, self.seed, 2 + k as i64),
+                );
+                f *= 1.0 + self.slub * (a + (b - a) * s - 0.5);
+            }
+            1.0 + (f - 1.0) * (1.0 - mix[i])
+        });
+        let zero = [0.0; N];
+        Points {
+            warp,
+            gap,
+            ex: select(gap, base_ex, ex),
+            ey: select(gap, base_ey, ey),
+            d: (select(gap, zero, d0), select(gap, zero, d1)),
+            ao: select(gap, [1.0; N], ao),
+            color: V3::select(gap, gap_color, yarn_color.scale(noise)),
+            mix,
+        }
+    }
+
+    /// [`Model::brdf`] for `N` points in the near field (lanes with `p.mix > 0` are garbage).
+    #[inline]
+    pub fn brdf_near<const N: usize>(&self, p: &Points<N>, k1: V3<N>, k2: V3<N>) -> V3<N> {
+        let (n1, n2) = (k1.z, k2.z);
+        // Model::eval tests the gap's horizon one way and brdf::eval the yarn's the other;
+        // they differ only for NaN, and are kept apart so that even NaN agrees.
+        let gap_lit: [bool; N] = each(|i| n1[i] > 0.0 && n2[i] > 0.0);
+        let yarn_lit: [bool; N] = each(|i| !(n1[i] <= 0.0 || n2[i] <= 0.0));
+        let r_s = self.r_s;
+
+        // brdf::specular: D at the preimage of h (eq. 4), Schlick's Fresnel, AS's denominator.
+        let h = (k1 + k2).normalize_or_zero();
+        let k1h = k1.dot(h);
+        let kh: [f32; N] = each(|i| k1h[i].max(1e-8));
+        let (d0, d1) = p.d;
+        let inv: [(f32, f32); N] = each(|i| {
+            let (px, py) = (h.x[i], h.y[i]);
+            let w = (px - d0[i], py - d1[i]);
+            let ww = w.0 * w.0 + w.1 * w.1;
+            let dw = d0[i] * w.0 + d1[i] * w.1;
+            let c = 1.0 - (d0[i] * d0[i] + d1[i] * d1[i]);
+            let s = ww / (-dw + (dw * dw + ww * c).sqrt());
+            let s = if ww > 0.0 { s } else { 0.0 };
+            (px - (1.0 - s) * d0[i], py - (1.0 - s) * d1[i])
+        });
+        let (hx, hy): ([f32; N], [f32; N]) = (each(|i| inv[i].0), each(|i| inv[i].1));
+        let hz: [f32; N] = each(|i| (1.0 - hx[i] * hx[i] - hy[i] * hy[i]).max(0.0).sqrt());
+        // mdf::Lobe::d
+        let (ex, ey) = (p.ex, p.ey);
+        let r2: [f32; N] = each(|i| hx[i] * hx[i] + hy[i] * hy[i]);
+        let exponent: [f32; N] = each(|i| {
+            let e = (ex[i] * hx[i] * hx[i] + ey[i] * hy[i] * hy[i]) / r2[i];
+            if r2[i] > 0.0 { e } else { ex[i] }
+        });
+        // Lanes that take no specular raise ½ to 1.5: pow's fast path, never used.
+        let specular: [bool; N] = each(|i| yarn_lit[i] && !p.gap[i]);
+        let base = select(specular, each(|i| hz[i].max(1e-8)), [0.5; N]);
+        let exponent = select(specular, exponent, [1.5; N]);
+        let pw = pow_lanes(base, exponent);
+        let spec: [f32; N] = each(|i| {
+            let norm = ((ex[i] + 1.0) * (ey[i] + 1.0)).sqrt() / (2.0 * PI);
+            let fresnel = r_s + (1.0 - r_s) * pow5(1.0 - kh[i]);
+            norm * pw[i] * fresnel / (4.0 * kh[i] * n1[i].max(n2[i]))
+        });
+        // brdf::diffuse, then brdf::eval
+        let diffuse: [f32; N] = each(|i| {
+            28.0 / (23.0 * PI) * (1.0 - r_s) * (1.0 - pow5(1.0 - 0.5 * n1[i])) * (1.0 - pow5(1.0 - 0.5 * n2[i]))
+        });
+        let yarn = (p.color.scale(diffuse) + V3::new(spec, spec, spec)).scale(p.ao);
+        // Model::eval's gap: Lambert.
+        let gap = p.color.scale([1.0 / PI; N]);
+        let zero = V3::splat(glam::Vec3::ZERO);
+        V3::select(p.gap, V3::select(gap_lit, gap, zero), V3::select(yarn_lit, yarn, zero))
+    }
+}
+
+/// The lane's yarn, for tests and debug views.
+pub fn yarn_of<const N: usize>(p: &Points<N>, i: usize) -> Yarn {
+    if p.gap[i] {
+        Yarn::Gap
+    } else if p.warp[i] {
+        Yarn::Warp
+    } else {
+        Yarn::Weft
+    }
+}

@@ -1,0 +1,203 @@
+//! Lanes: `N` values side by side, each computed by the same `+ − × ÷ sqrt` in the same order
+//! as the scalar code it mirrors, with branches turned into selects. The compiler vectorises
+//! such straight-line array code (SSE2 on any x86-64); whether it does or not, each lane is
+//! the scalar result bit for bit, because IEEE 754 rounds every operation the same way.
+//!
+//! [`V3`] mirrors the glam operations woven uses (`dot`, `cross`, `normalize_or_zero`, …)
+//! operation for operation, so that lane code can stand in for glam code exactly.
+
+use glam::Vec3;
+
+/// `f(i)` for each lane `i`. A plain loop over an initialised array: `array::from_fn`'s
+/// `MaybeUninit` plumbing survives optimisation at one lane and costs more than the work.
+#[inline(always)]
+pub fn each<T: Copy + Default, const N: usize>(mut f: impl FnMut(usize) -> T) -> [T; N] {
+    let mut out = [T::default(); N];
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = f(i);
+    }
+    out
+}
+
+/// `if m { a } else { b }`, lane by lane.
+#[inline(always)]
+pub fn select<const N: usize>(m: [bool; N], a: [f32; N], b: [f32; N]) -> [f32; N] {
+    each(|i| if m[i] { a[i] } else { b[i] })
+}
+
+/// `f32::floor`, exactly (−0.0 included), from conversions that SSE2 has: every float of
+/// magnitude ≥ 2^23 (and every NaN and ∞) is already an integer and passes through.
+#[inline(always)]
+pub fn floor<const N: usize>(x: [f32; N]) -> [f32; N] {
+    each(|i| {
+        let x = x[i];
+        if x.abs() < 8_388_608.0 {
+            let t = x as i32 as f32;
+            let t = if t > x { t - 1.0 } else { t };
+            t.copysign(x)
+        } else {
+            x
+        }
+    })
+}
+
+/// Three lanes of `N` floats: `N` glam `Vec3`s in structure-of-arrays form.
+#[derive(Clone, Copy, Debug)]
+pub struct V3<const N: usize> {
+    pub x: [f32; N],
+    pub y: [f32; N],
+    pub z: [f32; N],
+}
+
+impl<const N: usize> V3<N> {
+    #[inline(always)]
+    pub fn new(x: [f32; N], y: [f32; N], z: [f32; N]) -> Self {
+        V3 { x, y, z }
+    }
+    #[inline(always)]
+    pub fn splat(v: Vec3) -> Self {
+        V3::new([v.x; N], [v.y; N], [v.z; N])
+    }
+    #[inline(always)]
+    pub fn from_vecs(v: [Vec3; N]) -> Self {
+        V3::new(each(|i| v[i].x), each(|i| v[i].y), each(|i| v[i].z))
+    }
+    #[inline(always)]
+    pub fn lane(&self, i: usize) -> Vec3 {
+        Vec3::new(self.x[i], self.y[i], self.z[i])
+    }
+    /// `Vec3::dot`: `(x·x') + (y·y') + (z·z')`.
+    #[inline(always)]
+    pub fn dot(self, o: Self) -> [f32; N] {
+        each(|i| (self.x[i] * o.x[i]) + (self.y[i] * o.y[i]) + (self.z[i] * o.z[i]))
+    }
+    /// `Vec3::cross`.
+    #[inline(always)]
+    pub fn cross(self, o: Self) -> Self {
+        V3::new(
+            each(|i| self.y[i] * o.z[i] - o.y[i] * self.z[i]),
+            each(|i| self.z[i] * o.x[i] - o.z[i] * self.x[i]),
+            each(|i| self.x[i] * o.y[i] - o.x[i] * self.y[i]),
+        )
+    }
+    /// `Vec3 * f32`, a scalar per lane.
+    #[inline(always)]
+    pub fn scale(self, s: [f32; N]) -> Self {
+        V3::new(
+            each(|i| self.x[i] * s[i]),
+            each(|i| self.y[i] * s[i]),
+            each(|i| self.z[i] * s[i]),
+        )
+    }
+    /// `Vec3 / f32`, a scalar per lane (a division per component, as glam does).
+    #[inline(always)]
+    pub fn div_each(self, s: [f32; N]) -> Self {
+        V3::new(
+            each(|i| self.x[i] / s[i]),
+            each(|i| self.y[i] / s[i]),
+            each(|i| self.z[i] / s[i]),
+        )
+    }
+    /// `Vec3::normalize_or_zero`: `self · (1 / sqrt(self·self))` when that factor is finite
+    /// and positive, else zero.
+    #[inline(always)]
+    pub fn normalize_or_zero(self) -> Self {
+        let dot = self.dot(self);
+        let len: [f32; N] = each(|i| dot[i].sqrt());
+        let rcp: [f32; N] = each(|i| 1.0 / len[i]);
+        let ok = each(|i| rcp[i].is_finite() && rcp[i] > 0.0);
+        let zero = [0.0; N];
+        let s = self.scale(rcp);
+        V3::new(select(ok, s.x, zero), select(ok, s.y, zero), select(ok, s.z, zero))
+    }
+    /// `if m { a } else { b }`, lane by lane.
+    #[inline(always)]
+    pub fn select(m: [bool; N], a: Self, b: Self) -> Self {
+        V3::new(select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z))
+    }
+}
+
+impl<const N: usize> core::ops::Add for V3<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        V3::new(
+            each(|i| self.x[i] + o.x[i]),
+            each(|i| self.y[i] + o.y[i]),
+            each(|i| self.z[i] + o.z[i]),
+        )
+    }
+}
+
+impl<const N: usize> core::ops::Sub for V3<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        V3::new(
+            each(|i| self.x[i] - o.x[i]),
+            each(|i| self.y[i] - o.y[i]),
+            each(|i| self.z[i] - o.z[i]),
+        )
+    }
+}
+
+/// `Vec3 * Vec3`, component by component.
+impl<const N: usize> core::ops::Mul for V3<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        V3::new(
+            each(|i| self.x[i] * o.x[i]),
+            each(|i| self.y[i] * o.y[i]),
+            each(|i| self.z[i] * o.z[i]),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn floor_is_std_floor() {
+        let mut s = 0x9e37_79b9u32;
+        for _ in 0..200_000 {
+            s ^= s << 13;
+            s ^= s >> 17;
+            s ^= s << 5;
+            let x = f32::from_bits(s);
+            let got = floor([x])[0];
+            let want = x.floor();
+            assert!(
+                got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
+                "floor({x:e})"
+            );
+        }
+        for x in [
+            -0.0f32,
+            0.0,
+            -0.5,
+            0.5,
+            -1.0,
+            1.0,
+            -8_388_607.5,
+            8_388_607.5,
+            f32::INFINITY,
+            -1e-45,
+        ] {
+            assert_eq!(floor([x])[0].to_bits(), x.floor().to_bits(), "floor({x:e})");
+        }
+    }
+
+    #[test]
+    fn v3_matches_glam() {
+        let a = Vec3::new(0.3, -1.7, 2.25);
+        let b = Vec3::new(-4.0, 0.125, 1e-3);
+        let (va, vb) = (V3::<2>::from_vecs([a, b]), V3::<2>::from_vecs([b, a]));
+        assert_eq!(va.dot(vb)[0], a.dot(b));
+        assert_eq!(va.cross(vb).lane(0), a.cross(b));
+        assert_eq!(va.normalize_or_zero().lane(1), b.normalize_or_zero());
+        assert_eq!(V3::<1>::splat(Vec3::ZERO).normalize_or_zero().lane(0), Vec3::ZERO);
+        assert_eq!(va.div_each([3.0, 7.0]).lane(1), b / 7.0);
+    }
+}
