@@ -71,7 +71,9 @@ fn frames(c: &mut Criterion) {
 }
 
 /// 4096 quads of varyings taken from real vertices of the mesh (interpolated halfway between
-/// neighbours), shaded lane by lane: the fragment kernel alone, no rasterization.
+/// neighbours): the fragment kernel alone, no rasterization. `kernel16k/` shades them lane by
+/// lane (`Shader::fragment`, the scalar reference), `quad16k/` four lanes at a time
+/// (`Shader::fragment_quad`, what the deferred tiles call: SIMD lanes for phong and the fabric).
 fn kernel<S: Shader<Vertex = woven::mesh::Vertex>>(c: &mut Criterion, name: &str, shader: &S, mesh: &Mesh) {
     let outs: Vec<ClipVertex> = mesh
         .vertices
@@ -95,12 +97,24 @@ fn kernel<S: Shader<Vertex = woven::mesh::Vertex>>(c: &mut Criterion, name: &str
             q
         })
         .collect();
-    c.bench_function(name, |b| {
+    c.bench_function(&format!("kernel16k/{name}"), |b| {
         b.iter(|| {
             let mut acc = glam::Vec3::ZERO;
             for q in &quads {
                 for l in 0..4 {
                     acc += shader.fragment(&Fragment::new(q, l, 0, 0, 0.5, true));
+                }
+            }
+            black_box(acc)
+        })
+    });
+    c.bench_function(&format!("quad16k/{name}"), |b| {
+        b.iter(|| {
+            let mut acc = glam::Vec3::ZERO;
+            for q in &quads {
+                let f: [Fragment<'_>; 4] = core::array::from_fn(|l| Fragment::new(q, l, 0, 0, 0.5, true));
+                for c in shader.fragment_quad(&f, 0b1111) {
+                    acc += c;
                 }
             }
             black_box(acc)
@@ -113,18 +127,18 @@ fn kernels(c: &mut Criterion) {
     let u = Uniforms::new(&s);
     let m = (&s.material).into();
     let model = Model::new(&s.fabric);
-    kernel(c, "kernel16k/gouraud", &Gouraud { u: u.clone(), m }, &mesh);
-    kernel(c, "kernel16k/phong", &Phong { u: u.clone(), m }, &mesh);
+    kernel(c, "gouraud", &Gouraud { u: u.clone(), m }, &mesh);
+    kernel(c, "phong", &Phong { u: u.clone(), m }, &mesh);
     kernel(
         c,
-        "kernel16k/aniso",
+        "aniso",
         &FabricShader::<ANISO> {
             u: u.clone(),
             model: model.clone(),
         },
         &mesh,
     );
-    kernel(c, "kernel16k/fabric", &FabricShader::<FULL> { u, model }, &mesh);
+    kernel(c, "fabric", &FabricShader::<FULL> { u, model }, &mesh);
 }
 
 fn front_end(c: &mut Criterion) {

@@ -4,10 +4,9 @@
 //! branches on the yarn, the clamp and the horizon turned into selects, so that every lane
 //! equals [`Model::point`] and [`Model::brdf`] bit for bit (`tests::lanes_equal_the_model`).
 //!
-//! It covers the near field only: a lane whose band mixes in the far field (`mix > 0`, the
-//! distant cloth of [`super::filter`]) is to be evaluated by the scalar model, which the
-//! caller does.
 
+use super::filter;
+use super::mdf::Lobe;
 use super::model::Model;
 use super::weave::Yarn;
 use crate::math::lanes::{V3, each, floor, select};
@@ -26,7 +25,7 @@ pub struct Points<const N: usize> {
     pub d: ([f32; N], [f32; N]),
     pub ao: [f32; N],
     pub color: V3<N>,
-    /// The band's far-field weight: lanes with `mix > 0` are not this module's to shade.
+    /// The band's far-field weight.
     pub mix: [f32; N],
 }
 
@@ -206,7 +205,55 @@ impl Model {
         }
     }
 
-    /// [`Model::brdf`] for `N` points in the near field (lanes with `p.mix > 0` are garbage).
+    /// [`Model::brdf`] for `N` points: the near field, mixed with the far field where the
+    /// band asks for it (`full`: the proposed method's far field, else `aniso`'s).
+    #[inline]
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(mix <= 0)` is Model::brdf's test, NaN included
+    pub fn brdf_lanes<const N: usize>(&self, p: &Points<N>, k1: V3<N>, k2: V3<N>, full: bool) -> V3<N> {
+        let near = self.brdf_near(p, k1, k2);
+        let mixing: [bool; N] = each(|i| !(p.mix[i] <= 0.0));
+        if !mixing.contains(&true) {
+            return near;
+        }
+        let m = p.mix;
+        let mixed = near.scale(each(|i| 1.0 - m[i])) + self.far_lanes(k1, k2, full).scale(m);
+        V3::select(mixing, mixed, near)
+    }
+
+    /// `Model::far`: the area-weighted warp, weft and gap BRDFs, each lobe widened by all of
+    /// its deformation's variance, with the mean occlusion.
+    fn far_lanes<const N: usize>(&self, k1: V3<N>, k2: V3<N>, full: bool) -> V3<N> {
+        let (cy, cf) = if full {
+            (self.shape.c_y, self.shape.c_f)
+        } else {
+            (0.0, 0.0)
+        };
+        let (vt, vc) = (cf * cf / 3.0, cy * cy / 3.0);
+        let ao = if full && self.ao {
+            (1.0 - filter::mean_abs_deformation(cf, cy)).max(0.0)
+        } else {
+            1.0
+        };
+        let [fw, ff, fg] = self.fractions;
+        let warp = filter::widen_lobe(self.lobe.turned(), true, vt, vc);
+        let weft = filter::widen_lobe(self.lobe, false, vt, vc);
+        let uniform = |is_warp: bool, gap: bool, lobe: Lobe, ao: f32, color: glam::Vec3| Points {
+            warp: [is_warp; N],
+            gap: [gap; N],
+            ex: [lobe.ex; N],
+            ey: [lobe.ey; N],
+            d: ([0.0; N], [0.0; N]),
+            ao: [ao; N],
+            color: V3::splat(color),
+            mix: [0.0; N],
+        };
+        let f = |p: Points<N>, w: f32| self.brdf_near(&p, k1, k2).scale([w; N]);
+        f(uniform(true, false, warp, ao, self.warp_color), fw)
+            + f(uniform(false, false, weft, ao, self.weft_color), ff)
+            + f(uniform(false, true, weft, 1.0, self.gap_albedo), fg)
+    }
+
+    /// [`Model::brdf`]'s near field for `N` points.
     #[inline]
     pub fn brdf_near<const N: usize>(&self, p: &Points<N>, k1: V3<N>, k2: V3<N>) -> V3<N> {
         let (n1, n2) = (k1.z, k2.z);

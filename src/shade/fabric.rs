@@ -89,8 +89,7 @@ impl<const LOOK: u8> FabricShader<LOOK> {
 impl<const LOOK: u8> FabricShader<LOOK> {
     /// [`Self::lit`] of [`Self::point`] for four fragments at once: the frame, the model
     /// ([`crate::fabric::lanes`]) and the lights in lanes, each lane equal to
-    /// [`Shader::fragment`] bit for bit. Lanes whose band reaches the far field, a rare and
-    /// costlier case, are handed to the scalar path.
+    /// [`Shader::fragment`] bit for bit.
     #[inline]
     fn lit_lanes(&self, f: &[Fragment<'_>; 4], mask: u32) -> [Vec3; 4] {
         let g = &self.model.grid;
@@ -131,18 +130,10 @@ impl<const LOOK: u8> FabricShader<LOOK> {
             if !lit.contains(&true) {
                 continue;
             }
-            let add = self.model.brdf_near(&pt, k1, k2) * e.scale(k1.z);
+            let add = self.model.brdf_lanes(&pt, k1, k2, Self::FULL_MODEL) * e.scale(k1.z);
             c = V3::select(lit, c + add, c);
         }
-        each(|i| {
-            if mask & (1 << i) == 0 {
-                Vec3::ZERO
-            } else if pt.mix[i] > 0.0 {
-                self.fragment(&f[i])
-            } else {
-                c.lane(i)
-            }
-        })
+        each(|i| if mask & (1 << i) == 0 { Vec3::ZERO } else { c.lane(i) })
     }
 }
 
