@@ -73,7 +73,7 @@ fn frames(c: &mut Criterion) {
 /// 4096 quads of varyings taken from real vertices of the mesh (interpolated halfway between
 /// neighbours): the fragment kernel alone, no rasterization. `kernel16k/` shades them lane by
 /// lane (`Shader::fragment`, the scalar reference), `quad16k/` four lanes at a time
-/// (`Shader::fragment_quad`, what the deferred tiles call: SIMD lanes for phong and the fabric).
+/// (`Shader::fragments`, what the deferred tiles call: SIMD lanes for phong and the fabric).
 fn kernel<S: Shader<Vertex = woven::mesh::Vertex>>(c: &mut Criterion, name: &str, shader: &S, mesh: &Mesh) {
     let outs: Vec<ClipVertex> = mesh
         .vertices
@@ -113,7 +113,7 @@ fn kernel<S: Shader<Vertex = woven::mesh::Vertex>>(c: &mut Criterion, name: &str
             let mut acc = glam::Vec3::ZERO;
             for q in &quads {
                 let f: [Fragment<'_>; 4] = core::array::from_fn(|l| Fragment::new(q, l, 0, 0, 0.5, true));
-                for c in shader.fragment_quad(&f, 0b1111) {
+                for c in shader.fragments(&f, 0b1111) {
                     acc += c;
                 }
             }

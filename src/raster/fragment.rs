@@ -210,7 +210,7 @@ pub fn shade_quad<S: Shader>(
         depth: z[l],
         front: tri.front,
     });
-    let colors = shader.fragment_quad(&frags, mask);
+    let colors = shader.fragments(&frags, mask);
     let mut shaded = 0;
     for l in 0..4 {
         if mask & (1 << l) == 0 {

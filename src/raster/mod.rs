@@ -88,11 +88,12 @@ pub trait Shader: Sync {
     fn vertex(&self, v: &Self::Vertex) -> ClipVertex;
     /// Colour of one covered pixel. Called only for pixels that pass the depth test.
     fn fragment(&self, f: &Fragment<'_>) -> Vec3;
-    /// Colours of the lanes of one quad in `mask` (the others are ignored): what the
-    /// rasterizer calls. A shader may override it to evaluate the four lanes together (in SIMD
-    /// lanes); each lane must then equal [`Shader::fragment`] bit for bit.
+    /// Colours of the fragments `f[i]` with bit `i` set in `mask` (the others are ignored):
+    /// what the rasterizer calls, with the four lanes of a quad or, in deferred tiles, a batch
+    /// of visible pixels. A shader may override it to evaluate them together (in SIMD lanes);
+    /// each must then equal [`Shader::fragment`] bit for bit.
     #[inline]
-    fn fragment_quad(&self, f: &[Fragment<'_>; 4], mask: u32) -> [Vec3; 4] {
+    fn fragments<const N: usize>(&self, f: &[Fragment<'_>; N], mask: u32) -> [Vec3; N] {
         core::array::from_fn(|l| {
             if mask & (1 << l) != 0 {
                 self.fragment(&f[l])

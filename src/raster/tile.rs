@@ -127,6 +127,9 @@ const fn uncleared<S: Shader>() -> bool {
 /// the batch in the low ones. A batch holds at most `CHUNK` × 7 triangles (a triangle clipped
 /// by all six planes has at most nine vertices), far below 2^20.
 const TRI_BITS: u32 = 20;
+/// Visible pixels shaded together in the deferred pass (at most 32: the mask is a `u32`).
+const BATCH: usize = 16;
+const _: () = assert!(BATCH >= 1 && BATCH <= 32);
 /// More batches than the ids can name (over 8M input triangles) are drawn forward.
 const MAX_BATCHES: usize = 1 << (32 - TRI_BITS - 1);
 
@@ -188,7 +191,7 @@ fn visibility(batches: &[Batch], t: usize, rect: TileRect, target: &mut Target<'
 }
 
 /// The shading pass: every visible pixel once, in batches of four for
-/// [`Shader::fragment_quad`]. Each pixel brings its own quad (its lane with every varying,
+/// [`Shader::fragments`]. Each pixel brings its own quad (its lane with every varying,
 /// the others with the derivative varyings), interpolated from its triangle exactly as the
 /// forward path interpolates it.
 fn shade_visible<S: Shader>(
@@ -206,10 +209,10 @@ fn shade_visible<S: Shader>(
         depth: f32,
         front: bool,
     }
-    let mut quads: [Quad; 4] = core::array::from_fn(|_| Quad {
+    let mut quads: [Quad; BATCH] = core::array::from_fn(|_| Quad {
         vary: [[0.0; MAX_VARYINGS]; 4],
     });
-    let mut meta: [Pending; 4] = core::array::from_fn(|_| Pending {
+    let mut meta: [Pending; BATCH] = core::array::from_fn(|_| Pending {
         px: 0,
         x: 0,
         y: 0,
@@ -217,8 +220,8 @@ fn shade_visible<S: Shader>(
         depth: 0.0,
         front: true,
     });
-    let flush = |quads: &[Quad; 4], meta: &[Pending; 4], n: usize, color: &mut [glam::Vec3]| {
-        let frags: [Fragment<'_>; 4] = core::array::from_fn(|k| {
+    let flush = |quads: &[Quad; BATCH], meta: &[Pending; BATCH], n: usize, color: &mut [glam::Vec3]| {
+        let frags: [Fragment<'_>; BATCH] = core::array::from_fn(|k| {
             Fragment::new(
                 &quads[k],
                 meta[k].lane,
@@ -228,7 +231,7 @@ fn shade_visible<S: Shader>(
                 meta[k].front,
             )
         });
-        let c = shader.fragment_quad(&frags, (1u32 << n) - 1);
+        let c = shader.fragments(&frags, u32::MAX >> (32 - n));
         for k in 0..n {
             color[meta[k].px] = c[k];
         }
@@ -257,7 +260,7 @@ fn shade_visible<S: Shader>(
             };
             n += 1;
             shaded += 1;
-            if n == 4 {
+            if n == BATCH {
                 flush(&quads, &meta, n, target.color);
                 n = 0;
             }

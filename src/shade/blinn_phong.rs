@@ -136,9 +136,9 @@ impl Shader for Phong {
         shade(&self.u, &self.m, p, n, v)
     }
 
-    /// The four lanes in one [`shade_lanes`] call.
+    /// All the fragments in one [`shade_lanes`] call.
     #[inline]
-    fn fragment_quad(&self, f: &[Fragment<'_>; 4], mask: u32) -> [Vec3; 4] {
+    fn fragments<const N: usize>(&self, f: &[Fragment<'_>; N], mask: u32) -> [Vec3; N] {
         let p = f.each_ref().map(|f| f.vec3(0));
         let n = f.each_ref().map(|f| facing_normal(f.vec3(3), f.front));
         let v = p.map(|p| (self.u.eye - p).normalize_or_zero());

@@ -87,11 +87,12 @@ impl<const LOOK: u8> FabricShader<LOOK> {
 }
 
 impl<const LOOK: u8> FabricShader<LOOK> {
-    /// [`Self::lit`] of [`Self::point`] for four fragments at once: the frame, the model
+    /// [`Self::lit`] of [`Self::point`] for `L` fragments at once (`L` lanes: `N` is the
+    /// normal's varying slot): the frame, the model
     /// ([`crate::fabric::lanes`]) and the lights in lanes, each lane equal to
     /// [`Shader::fragment`] bit for bit.
     #[inline]
-    fn lit_lanes(&self, f: &[Fragment<'_>; 4], mask: u32) -> [Vec3; 4] {
+    fn lit_lanes<const L: usize>(&self, f: &[Fragment<'_>; L], mask: u32) -> [Vec3; L] {
         let g = &self.model.grid;
         let u = each(|i| f[i].get(UV));
         let v = each(|i| f[i].get(UV + 1));
@@ -105,13 +106,13 @@ impl<const LOOK: u8> FabricShader<LOOK> {
         let geo = V3::from_vecs(each(|i| f[i].vec3(N))).normalize_or_zero();
         let n = geo.normalize_or_zero();
         let back = each(|i| !f[i].front);
-        let n = V3::select(back, n.scale([-1.0; 4]), n);
+        let n = V3::select(back, n.scale([-1.0; L]), n);
         let t4 = V3::from_vecs(each(|i| f[i].vec3(T)));
         let t = (t4 - geo.scale(geo.dot(t4))).normalize_or_zero();
         let b = geo
             .cross(t)
             .scale(each(|i| if f[i].get(T + 3) < 0.0 { -1.0 } else { 1.0 }));
-        let local = |d: V3<4>| V3::new(d.dot(t), d.dot(b), d.dot(n));
+        let local = |d: V3<L>| V3::new(d.dot(t), d.dot(b), d.dot(n));
 
         let pos = V3::from_vecs(each(|i| f[i].vec3(P)));
         let k2 = local((V3::splat(self.u.eye) - pos).normalize_or_zero());
@@ -192,7 +193,7 @@ impl<const LOOK: u8> Shader for FabricShader<LOOK> {
     /// The lit looks (`aniso`, `fabric`) shade four pixels in lanes ([`Self::lit_lanes`]);
     /// the debug views one by one.
     #[inline]
-    fn fragment_quad(&self, f: &[Fragment<'_>; 4], mask: u32) -> [Vec3; 4] {
+    fn fragments<const L: usize>(&self, f: &[Fragment<'_>; L], mask: u32) -> [Vec3; L] {
         if LOOK == ANISO || LOOK == FULL {
             self.lit_lanes(f, mask)
         } else {
@@ -264,6 +265,14 @@ mod tests {
     }
 
     fn check<const LOOK: u8>(params: &FabricParams, name: &str) {
+        check_lanes::<LOOK, 1>(params, name);
+        check_lanes::<LOOK, 4>(params, name);
+        check_lanes::<LOOK, 8>(params, name);
+        check_lanes::<LOOK, 32>(params, name);
+    }
+
+    /// Batches of `B` fragments, taken from consecutive random quads, through the lane path.
+    fn check_lanes<const LOOK: u8, const B: usize>(params: &FabricParams, name: &str) {
         let scene = Scene {
             fabric: params.clone(),
             ..Scene::default()
@@ -273,13 +282,14 @@ mod tests {
             model: Model::new(params),
         };
         let mut rng = Rng(0x1234_5678);
-        for n in 0..3000 {
-            let q = quad(&mut rng);
+        for n in 0..12_000 / B {
+            let quads: [Quad; B] = core::array::from_fn(|_| quad(&mut rng));
             let front = n % 3 != 0;
-            let frags: [Fragment<'_>; 4] = core::array::from_fn(|l| Fragment::new(&q, l, 0, 0, 0.5, front));
-            let mask = if n % 5 == 0 { 0b1011 } else { 0b1111 };
-            let lanes = shader.fragment_quad(&frags, mask);
-            for l in 0..4 {
+            let frags: [Fragment<'_>; B] =
+                core::array::from_fn(|l| Fragment::new(&quads[l], (l + n) % 4, 0, 0, 0.5, front ^ (l == 2)));
+            let mask = if n % 5 == 0 { 0xbbbb_bbbb } else { u32::MAX } >> (32 - B);
+            let lanes = shader.fragments(&frags, mask);
+            for l in 0..B {
                 if mask & (1 << l) == 0 {
                     continue;
                 }
