@@ -184,13 +184,26 @@ pub fn clip_and_setup(
     }
 }
 
+/// `x.round() as i64` (half away from zero) without the libm call `f32::round` is on
+/// baseline x86-64: below 2^23 the fraction `x − trunc(x)` is exact (Sterbenz), above it every
+/// float is an integer already. The guard band keeps snapped coordinates below 2^28.
+#[inline(always)]
+fn round_to_i64(x: f32) -> i64 {
+    let i = x as i64;
+    if x.abs() >= 8_388_608.0 {
+        return i;
+    }
+    let frac = x - i as f32;
+    i + (frac >= 0.5) as i64 - (frac <= -0.5) as i64
+}
+
 /// Snaps a clip-space vertex: (fixed-point x, y), z/w, 1/w.
 #[inline]
 fn snap(v: &ClipVertex, half_w: f32, half_h: f32) -> ([i64; 2], f32, f32) {
     let inv_w = 1.0 / v.pos.w;
     let sx = v.pos.x * inv_w * half_w + half_w;
     let sy = half_h - v.pos.y * inv_w * half_h;
-    let p = [(sx * SUB).round() as i64, (sy * SUB).round() as i64];
+    let p = [round_to_i64(sx * SUB), round_to_i64(sy * SUB)];
     (p, v.pos.z * inv_w, inv_w)
 }
 
@@ -249,6 +262,25 @@ pub fn setup(v: [&ClipVertex; 3], cfg: &RasterConfig) -> Option<Triangle> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn round_to_i64_is_std_round() {
+        let mut s = 0x2545_f491u32;
+        for _ in 0..1_000_000 {
+            s ^= s << 13;
+            s ^= s >> 17;
+            s ^= s << 5;
+            // Finite floats within the guard band's range, and every one near a half.
+            let x = f32::from_bits(s);
+            if x.is_finite() && x.abs() < 2.0e9 {
+                assert_eq!(round_to_i64(x), x.round() as i64, "{x:e}");
+            }
+            let h = (s % 100_000) as f32 - 50_000.5;
+            for y in [h, f32::from_bits(h.to_bits() + 1), f32::from_bits(h.to_bits() - 1)] {
+                assert_eq!(round_to_i64(y), y.round() as i64, "{y:e}");
+            }
+        }
+    }
 
     #[test]
     fn top_left_classification() {
