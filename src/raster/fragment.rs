@@ -172,11 +172,37 @@ pub fn interpolate_into<S: Shader>(tri: &Triangle, bary: &[[f32; 3]; 4], shaded:
     }
 }
 
+/// The lanes of `mask` whose depth `z` passes the LESS test against the target (NaN fails).
+/// Every lane is compared, without a branch per lane (the lanes of small triangles are
+/// unpredictable); a lane outside the target (past an odd frame edge, never in `mask`)
+/// compares against −∞ and fails.
+#[inline(always)]
+pub fn depth_pass(target: &Target<'_>, qx: i32, qy: i32, z: &[f32; 4], mask: u32) -> u32 {
+    let mut pass = 0;
+    for l in 0..4 {
+        let i = target.index(qx + LANE_DX[l], qy + LANE_DY[l]);
+        let d = target.depth.get(i).copied().unwrap_or(f32::NEG_INFINITY);
+        pass |= ((z[l] < d) as u32) << l;
+    }
+    mask & pass
+}
+
+/// The lanes set in `mask`, in order.
+#[inline(always)]
+pub fn lanes(mut mask: u32) -> impl Iterator<Item = usize> {
+    core::iter::from_fn(move || {
+        (mask != 0).then(|| {
+            let l = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            l
+        })
+    })
+}
+
 /// Depth-tests, interpolates, shades and writes the covered lanes (`mask`) of the quad whose
 /// top-left pixel is `(qx, qy)`; `e[i][l]` is edge `i` at lane `l`. Returns how many lanes
 /// were shaded.
 #[inline(always)]
-#[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(z < d)` is meant: NaN fails the depth test
 pub fn shade_quad<S: Shader>(
     shader: &S,
     tri: &Triangle,
@@ -188,15 +214,7 @@ pub fn shade_quad<S: Shader>(
 ) -> u64 {
     let (bary, z) = lane_depths(tri, e);
     if S::DEPTH_TEST {
-        for l in 0..4 {
-            if mask & (1 << l) != 0 {
-                let i = target.index(qx + LANE_DX[l], qy + LANE_DY[l]);
-                // `!(z < d)` also rejects NaN.
-                if !(z[l] < target.depth[i]) {
-                    mask &= !(1 << l);
-                }
-            }
-        }
+        mask = depth_pass(target, qx, qy, &z, mask);
         if mask == 0 {
             return 0;
         }
@@ -212,10 +230,7 @@ pub fn shade_quad<S: Shader>(
     });
     let colors = shader.fragments(&frags, mask);
     let mut shaded = 0;
-    for l in 0..4 {
-        if mask & (1 << l) == 0 {
-            continue;
-        }
+    for l in lanes(mask) {
         let c = colors[l];
         let i = target.index(frags[l].x, frags[l].y);
         match S::BLEND {

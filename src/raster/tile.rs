@@ -176,14 +176,10 @@ fn visibility(batches: &[Batch], t: usize, rect: TileRect, target: &mut Target<'
             let tri = &b.tris[i as usize];
             walk(tri, rect, |qx, qy, e, mask| {
                 let (_, z) = fragment::lane_depths(tri, e);
-                for l in 0..4 {
-                    if mask & (1 << l) != 0 {
-                        let px = target.index(qx + fragment::LANE_DX[l], qy + fragment::LANE_DY[l]);
-                        if z[l] < target.depth[px] {
-                            target.depth[px] = z[l];
-                            ids[px] = id;
-                        }
-                    }
+                for l in fragment::lanes(fragment::depth_pass(target, qx, qy, &z, mask)) {
+                    let px = target.index(qx + fragment::LANE_DX[l], qy + fragment::LANE_DY[l]);
+                    target.depth[px] = z[l];
+                    ids[px] = id;
                 }
             });
         }
