@@ -5,9 +5,8 @@
 //! equals [`Model::point`] and [`Model::brdf`] bit for bit (`tests::lanes_equal_the_model`).
 //!
 
-use super::filter;
 use super::mdf::Lobe;
-use super::model::Model;
+use super::model::{FarField, Model};
 use super::weave::Yarn;
 use crate::math::lanes::{V3, each, floor, select};
 use crate::math::pow::pow_lanes;
@@ -223,20 +222,8 @@ impl Model {
     /// `Model::far`: the area-weighted warp, weft and gap BRDFs, each lobe widened by all of
     /// its deformation's variance, with the mean occlusion.
     fn far_lanes<const N: usize>(&self, k1: V3<N>, k2: V3<N>, full: bool) -> V3<N> {
-        let (cy, cf) = if full {
-            (self.shape.c_y, self.shape.c_f)
-        } else {
-            (0.0, 0.0)
-        };
-        let (vt, vc) = (cf * cf / 3.0, cy * cy / 3.0);
-        let ao = if full && self.ao {
-            (1.0 - filter::mean_abs_deformation(cf, cy)).max(0.0)
-        } else {
-            1.0
-        };
+        let FarField { warp, weft, ao } = self.far_field(full);
         let [fw, ff, fg] = self.fractions;
-        let warp = filter::widen_lobe(self.lobe.turned(), true, vt, vc);
-        let weft = filter::widen_lobe(self.lobe, false, vt, vc);
         let uniform = |is_warp: bool, gap: bool, lobe: Lobe, ao: f32, color: glam::Vec3| Points {
             warp: [is_warp; N],
             gap: [gap; N],

@@ -34,6 +34,13 @@ pub struct Model {
     pub fractions: [f32; 3],
 }
 
+/// What [`Model::far_field`] gives.
+pub(crate) struct FarField {
+    pub warp: Lobe,
+    pub weft: Lobe,
+    pub ao: f32,
+}
+
 /// Everything about one point of the cloth that does not depend on the light.
 #[derive(Clone, Copy, Debug)]
 pub struct Point {
@@ -179,23 +186,31 @@ impl Model {
         }
     }
 
-    /// The far field: the area-weighted mix of the warp and weft lobes, each widened by all of
-    /// its deformation's variance, with the mean occlusion.
-    fn far(&self, k1: Vec3, k2: Vec3, full: bool) -> Vec3 {
+    /// The far field's lobes and occlusion (`full`: the proposed method's, else `aniso`'s):
+    /// each yarn's lobe widened by all of its deformation's variance, and the mean occlusion.
+    pub(crate) fn far_field(&self, full: bool) -> FarField {
         let (cy, cf) = if full {
             (self.shape.c_y, self.shape.c_f)
         } else {
             (0.0, 0.0)
         };
         let (vt, vc) = (cf * cf / 3.0, cy * cy / 3.0);
-        let ao = if full && self.ao {
-            (1.0 - filter::mean_abs_deformation(cf, cy)).max(0.0)
-        } else {
-            1.0
-        };
+        FarField {
+            warp: filter::widen_lobe(self.lobe.turned(), true, vt, vc),
+            weft: filter::widen_lobe(self.lobe, false, vt, vc),
+            ao: if full && self.ao {
+                (1.0 - filter::mean_abs_deformation(cf, cy)).max(0.0)
+            } else {
+                1.0
+            },
+        }
+    }
+
+    /// The far field: the area-weighted mix of the warp, weft and gap BRDFs of
+    /// [`Model::far_field`].
+    fn far(&self, k1: Vec3, k2: Vec3, full: bool) -> Vec3 {
+        let FarField { warp, weft, ao } = self.far_field(full);
         let [fw, ff, fg] = self.fractions;
-        let warp = filter::widen_lobe(self.lobe.turned(), true, vt, vc);
-        let weft = filter::widen_lobe(self.lobe, false, vt, vc);
         self.eval(Yarn::Warp, self.warp_color, warp, (0.0, 0.0), ao, k1, k2) * fw
             + self.eval(Yarn::Weft, self.weft_color, weft, (0.0, 0.0), ao, k1, k2) * ff
             + self.eval(Yarn::Gap, self.gap_albedo, weft, (0.0, 0.0), 1.0, k1, k2) * fg
