@@ -92,7 +92,7 @@ impl<'a> Runner<'a> {
         })
     }
 
-    /// Renders job `j` of [`JOBS`] once: (seconds, pixels shaded, stage milliseconds).
+    /// Renders job `j` of `JOBS` once: (seconds, pixels shaded, stage milliseconds).
     pub fn frame(&mut self, j: usize) -> (f64, u64, [f64; 3]) {
         let u = Uniforms::new(self.scene);
         let m = (&self.scene.material).into();
@@ -151,7 +151,7 @@ pub fn format_stages(st: &[Stages], threads: usize) -> String {
 pub struct Round {
     /// The order the jobs ran in.
     pub order: Vec<&'static str>,
-    /// Milliseconds per job, in [`JOBS`] order.
+    /// Milliseconds per job, in `JOBS` order.
     pub ms: [f64; 5],
     /// Per job: vertex, clip+setup+bin and tile milliseconds.
     pub stage_ms: [[f64; 3]; 5],

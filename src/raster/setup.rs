@@ -110,7 +110,7 @@ pub struct Batch {
     pub bins: Bins,
 }
 
-/// Clips, sets up and (with `bin`) bins every triangle, one [`Batch`] per chunk of [`CHUNK`]
+/// Clips, sets up and (with `bin`) bins every triangle, one [`Batch`] per chunk of `CHUNK`
 /// input triangles, in parallel. The batches are kept from frame to frame, so that a steady
 /// stream of frames allocates nothing here, and nothing is concatenated: the tiles read the
 /// batches in order.

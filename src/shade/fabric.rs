@@ -190,7 +190,7 @@ impl<const LOOK: u8> Shader for FabricShader<LOOK> {
         }
     }
 
-    /// The lit looks (`aniso`, `fabric`) shade four pixels in lanes ([`Self::lit_lanes`]);
+    /// The lit looks (`aniso`, `fabric`) shade four pixels in lanes (`lit_lanes`);
     /// the debug views one by one.
     #[inline]
     fn fragments<const L: usize>(&self, f: &[Fragment<'_>; L], mask: u32) -> [Vec3; L] {
