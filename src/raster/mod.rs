@@ -86,6 +86,13 @@ pub trait Shader: Sync {
 
     /// Clip-space position and varyings of one vertex.
     fn vertex(&self, v: &Self::Vertex) -> ClipVertex;
+    /// [`Shader::vertex`] of a batch of [`vertex::BATCH`] vertices: what the vertex stage calls
+    /// for all but the last few. A shader may override it to work in SIMD lanes; each output
+    /// must then equal [`Shader::vertex`] bit for bit.
+    #[inline]
+    fn vertices(&self, v: &[Self::Vertex; vertex::BATCH]) -> [ClipVertex; vertex::BATCH] {
+        core::array::from_fn(|i| self.vertex(&v[i]))
+    }
     /// Colour of one covered pixel. Called only for pixels that pass the depth test.
     fn fragment(&self, f: &Fragment<'_>) -> Vec3;
     /// Colours of the fragments `f[i]` with bit `i` set in `mask` (the others are ignored):

@@ -29,8 +29,22 @@ pub fn run<S: Shader>(shader: &S, vertices: &[S::Vertex]) -> Vec<ClipVertex> {
     out
 }
 
+/// Vertices per [`Shader::vertices`] call.
+pub const BATCH: usize = 8;
+
 /// [`run`] into a buffer kept from frame to frame (the order is the vertices' order).
 pub fn run_into<S: Shader>(shader: &S, vertices: &[S::Vertex], out: &mut Vec<ClipVertex>) {
     out.clear();
-    out.par_extend(vertices.par_iter().with_min_len(1024).map(|v| shader.vertex(v)));
+    out.resize(vertices.len(), ClipVertex::new(Vec4::ZERO));
+    out.par_chunks_mut(BATCH)
+        .zip(vertices.par_chunks(BATCH))
+        .with_min_len(128)
+        .for_each(|(o, v)| match <&[S::Vertex; BATCH]>::try_from(v) {
+            Ok(batch) => o.copy_from_slice(&shader.vertices(batch)),
+            Err(_) => {
+                for (o, v) in o.iter_mut().zip(v) {
+                    *o = shader.vertex(v);
+                }
+            }
+        });
 }

@@ -8,7 +8,8 @@
 use super::{Uniforms, facing_normal};
 use crate::math;
 use crate::mesh::Vertex;
-use crate::raster::{Fragment, Shader};
+use crate::raster::vertex::BATCH;
+use crate::raster::{ClipVertex, Fragment, Shader};
 use crate::scene::Material;
 use glam::Vec3;
 
@@ -100,6 +101,22 @@ impl Shader for Gouraud {
         out
     }
 
+    /// Both sides of eight vertices in one 16-lane [`shade_lanes`] call: lane `i` is the front
+    /// of vertex `i`, lane `8 + i` its back, each equal to [`shade`] of that side.
+    fn vertices(&self, v: &[Vertex; BATCH]) -> [ClipVertex; BATCH] {
+        let side = |i: usize| &v[i % BATCH];
+        let p: [Vec3; 2 * BATCH] = core::array::from_fn(|i| side(i).position);
+        let n: [Vec3; 2 * BATCH] = core::array::from_fn(|i| if i < BATCH { side(i).normal } else { -side(i).normal });
+        let view = p.map(|p| (self.u.eye - p).normalize_or_zero());
+        let c = shade_lanes(&self.u, &self.m, p, n, view, [true; 2 * BATCH]);
+        core::array::from_fn(|i| {
+            let mut out = self.u.clip(&v[i]);
+            out.vary[..3].copy_from_slice(&c[i].to_array());
+            out.vary[3..6].copy_from_slice(&c[BATCH + i].to_array());
+            out
+        })
+    }
+
     #[inline]
     fn fragment(&self, f: &Fragment<'_>) -> Vec3 {
         if f.front { f.vec3(0) } else { f.vec3(3) }
@@ -154,5 +171,52 @@ impl Shader for Phong {
 
     fn clear_color(&self) -> Vec3 {
         self.u.background
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Scene;
+    use glam::{Vec2, Vec4};
+
+    /// The batched vertex stage and the batched Phong are the one-at-a-time code, bit for bit,
+    /// on random vertices (unnormalised and zero normals, points behind the lights).
+    #[test]
+    fn batches_equal_one_at_a_time() {
+        let scene = Scene::default();
+        let (u, m) = (Uniforms::new(&scene), BlinnPhong::from(&scene.material));
+        let mut s = 0x51ed_270bu32;
+        let mut r = move || {
+            s ^= s << 13;
+            s ^= s >> 17;
+            s ^= s << 5;
+            (s >> 8) as f32 / 8_388_608.0 - 1.0
+        };
+        let gouraud = Gouraud { u: u.clone(), m };
+        for k in 0..2000 {
+            let v: [Vertex; BATCH] = core::array::from_fn(|i| Vertex {
+                position: Vec3::new(r(), r(), r()) * 3.0,
+                normal: if (k + i) % 17 == 0 {
+                    Vec3::ZERO
+                } else {
+                    Vec3::new(r(), r(), r())
+                },
+                uv: Vec2::ZERO,
+                tangent: Vec4::X,
+            });
+            let batch = gouraud.vertices(&v);
+            for i in 0..BATCH {
+                assert_eq!(batch[i], gouraud.vertex(&v[i]), "batch {k}, vertex {i}");
+            }
+            let p = v.map(|v| v.position);
+            let n = v.map(|v| v.normal.normalize_or_zero());
+            let view = p.map(|p| (u.eye - p).normalize_or_zero());
+            let lanes = shade_lanes(&u, &m, p, n, view, [true; BATCH]);
+            for i in 0..BATCH {
+                let one = shade(&u, &m, p[i], n[i], view[i]);
+                assert_eq!(lanes[i].to_array().map(f32::to_bits), one.to_array().map(f32::to_bits));
+            }
+        }
     }
 }
