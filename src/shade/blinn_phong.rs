@@ -7,6 +7,7 @@
 
 use super::{Uniforms, facing_normal};
 use crate::math;
+use crate::math::lanes::{V3, each, select};
 use crate::mesh::Vertex;
 use crate::raster::vertex::BATCH;
 use crate::raster::{ClipVertex, Fragment, Shader};
@@ -49,35 +50,24 @@ pub fn shade_lanes<const N: usize>(
     v: [Vec3; N],
     active: [bool; N],
 ) -> [Vec3; N] {
-    let mut c = [u.ambient * m.albedo; N];
+    let (pv, nv, vv) = (V3::from_vecs(p), V3::from_vecs(n), V3::from_vecs(v));
+    let mut c = V3::splat(u.ambient * m.albedo);
     for l in &u.lights {
-        let mut ndl = [0.0; N];
-        let mut e = [Vec3::ZERO; N];
-        // Unlit lanes raise ½ to the shininess: a dummy on pow's fast path, never used.
-        let mut ndh = [0.5; N];
-        for i in 0..N {
-            if !active[i] {
-                continue;
-            }
-            let (ldir, radiance) = u.incident(l, p[i]);
-            (ndl[i], e[i]) = (n[i].dot(ldir), radiance);
-            if ndl[i] > 0.0 {
-                let h = (ldir + v[i]).normalize_or_zero();
-                ndh[i] = n[i].dot(h).max(0.0);
-            }
-        }
-        let lit = ndl.map(|d| d > 0.0);
+        let (ldir, e) = u.incident_lanes(l, pv);
+        let ndl = nv.dot(ldir);
+        let lit: [bool; N] = each(|i| active[i] && ndl[i] > 0.0);
         if !lit.contains(&true) {
             continue;
         }
+        let h = (ldir + vv).normalize_or_zero();
+        let ndh = nv.dot(h);
+        // Unlit lanes raise ½ to the shininess: a dummy on pow's fast path, never used.
+        let ndh = select(lit, each(|i| ndh[i].max(0.0)), [0.5; N]);
         let spec = math::pow::pow_lanes(ndh, [m.shininess; N]);
-        for i in 0..N {
-            if lit[i] {
-                c[i] += e[i] * (m.albedo * ndl[i] + m.specular * spec[i]);
-            }
-        }
+        let add = e * (V3::splat(m.albedo).scale(ndl) + V3::splat(m.specular).scale(spec));
+        c = V3::select(lit, c + add, c);
     }
-    c
+    each(|i| c.lane(i))
 }
 
 /// Table 1, "Gouraud shading". Varyings: front colour (0..3), back colour (3..6): the vertex

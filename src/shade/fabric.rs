@@ -118,14 +118,7 @@ impl<const LOOK: u8> FabricShader<LOOK> {
         let k2 = local((V3::splat(self.u.eye) - pos).normalize_or_zero());
         let mut c = V3::splat(self.u.ambient) * pt.color.scale(pt.ao);
         for l in &self.u.lights {
-            let (dir, e) = if l.point {
-                let d = V3::splat(l.v) - pos;
-                let dd = d.dot(d);
-                let r2 = each(|i| dd[i].max(1e-12));
-                (d.div_each(each(|i| r2[i].sqrt())), V3::splat(l.radiance).div_each(r2))
-            } else {
-                (V3::splat(l.v), V3::splat(l.radiance))
-            };
+            let (dir, e) = self.u.incident_lanes(l, pos);
             let k1 = local(dir);
             let lit = each(|i| k1.z[i] > 0.0);
             if !lit.contains(&true) {

@@ -6,6 +6,7 @@ pub mod blinn_phong;
 pub mod debug;
 pub mod fabric;
 
+use crate::math::lanes::{V3, each};
 use crate::mesh::Vertex;
 use crate::raster::ClipVertex;
 use crate::scene::{Light, Scene};
@@ -174,6 +175,19 @@ impl Uniforms {
             (d / r2.sqrt(), l.radiance / r2)
         } else {
             (l.v, l.radiance)
+        }
+    }
+
+    /// [`Uniforms::incident`] at `N` points in lanes, each lane equal to it bit for bit.
+    #[inline]
+    pub fn incident_lanes<const N: usize>(&self, l: &LightU, p: V3<N>) -> (V3<N>, V3<N>) {
+        if l.point {
+            let d = V3::splat(l.v) - p;
+            let dd = d.dot(d);
+            let r2: [f32; N] = each(|i| dd[i].max(1e-12));
+            (d.div_each(each(|i| r2[i].sqrt())), V3::splat(l.radiance).div_each(r2))
+        } else {
+            (V3::splat(l.v), V3::splat(l.radiance))
         }
     }
 }
