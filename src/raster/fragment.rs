@@ -1,7 +1,7 @@
 //! What happens to one 2×2 quad once its coverage is known: depth test, perspective-correct
 //! interpolation, shading and the write. The tiled rasterizer and the naive oracle both call
 //! [`shade_quad`], so they can only differ in *which* quads they visit, never in what a quad
-//! computes.
+//! computes; deferred tiles shade with the same [`lane_depths`] and [`interpolate_into`].
 //!
 //! Lanes are numbered `0 = (x, y)`, `1 = (x+1, y)`, `2 = (x, y+1)`, `3 = (x+1, y+1)`. Lanes
 //! that are not shaded are still interpolated ("helper" lanes, as on a GPU) for the varyings a

@@ -2,6 +2,11 @@
 //! submission order over tile-local colour and depth buffers, walking each triangle's bounding
 //! box in 2×2 quads with incrementally stepped integer edge functions.
 //!
+//! A tile is drawn *forward* (each quad that passes the depth test is shaded as it comes, as the
+//! naive oracle does) or, for shaders that ask, *deferred*: a visibility pass finds the triangle
+//! each pixel ends up showing, then every visible pixel is shaded once, in batches that fill the
+//! shader's SIMD lanes however small the triangles are. Both give the oracle's bits.
+//!
 //! Every pixel is written by one task only, and no float is reduced across tasks, so the image
 //! is the same for any thread count and any (even) tile size.
 
