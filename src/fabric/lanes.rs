@@ -7,7 +7,6 @@
 
 use super::mdf::Lobe;
 use super::model::{FarField, Model};
-use super::weave::Yarn;
 use crate::math::lanes::{V3, each, floor, select};
 use crate::math::pow::pow_lanes;
 use core::f32::consts::PI;
@@ -293,16 +292,5 @@ impl Model {
         let gap = p.color.scale([1.0 / PI; N]);
         let zero = V3::splat(glam::Vec3::ZERO);
         V3::select(p.gap, V3::select(gap_lit, gap, zero), V3::select(yarn_lit, yarn, zero))
-    }
-}
-
-/// The lane's yarn, for tests and debug views.
-pub fn yarn_of<const N: usize>(p: &Points<N>, i: usize) -> Yarn {
-    if p.gap[i] {
-        Yarn::Gap
-    } else if p.warp[i] {
-        Yarn::Warp
-    } else {
-        Yarn::Weft
     }
 }
