@@ -8,6 +8,8 @@
 
 pub mod lanes;
 pub mod pow;
+#[cfg(test)]
+pub(crate) mod xorshift;
 
 /// `x^y`: libm's `powf`, bit for bit (the same bits on every platform), computed by
 /// [`pow::pow_lanes`], the version that also runs in SIMD lanes.

@@ -160,12 +160,9 @@ mod tests {
 
     #[test]
     fn floor_is_std_floor() {
-        let mut s = 0x9e37_79b9u32;
+        let mut rng = crate::math::xorshift::XorShift32(0x9e37_79b9);
         for _ in 0..200_000 {
-            s ^= s << 13;
-            s ^= s >> 17;
-            s ^= s << 5;
-            let x = f32::from_bits(s);
+            let x = f32::from_bits(rng.bits());
             let got = floor([x])[0];
             let want = x.floor();
             assert!(

@@ -265,11 +265,9 @@ mod tests {
 
     #[test]
     fn round_to_i64_is_std_round() {
-        let mut s = 0x2545_f491u32;
+        let mut rng = crate::math::xorshift::XorShift32(0x2545_f491);
         for _ in 0..1_000_000 {
-            s ^= s << 13;
-            s ^= s >> 17;
-            s ^= s << 5;
+            let s = rng.bits();
             // Finite floats within the guard band's range, and every one near a half.
             let x = f32::from_bits(s);
             if x.is_finite() && x.abs() < 2.0e9 {

@@ -176,13 +176,8 @@ mod tests {
     fn batches_equal_one_at_a_time() {
         let scene = Scene::default();
         let (u, m) = (Uniforms::new(&scene), BlinnPhong::from(&scene.material));
-        let mut s = 0x51ed_270bu32;
-        let mut r = move || {
-            s ^= s << 13;
-            s ^= s >> 17;
-            s ^= s << 5;
-            (s >> 8) as f32 / 8_388_608.0 - 1.0
-        };
+        let mut rng = crate::math::xorshift::XorShift32(0x51ed_270b);
+        let mut r = move || rng.range(-1.0, 1.0);
         let gouraud = Gouraud { u: u.clone(), m };
         for k in 0..2000 {
             let v: [Vertex; BATCH] = core::array::from_fn(|i| Vertex {

@@ -217,19 +217,7 @@ mod tests {
     use crate::raster::fragment::Quad;
     use crate::scene::Scene;
 
-    /// A fixed-seed xorshift in [0, 1).
-    struct Rng(u32);
-    impl Rng {
-        fn next(&mut self) -> f32 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 17;
-            self.0 ^= self.0 << 5;
-            (self.0 >> 8) as f32 / 16_777_216.0
-        }
-        fn range(&mut self, lo: f32, hi: f32) -> f32 {
-            lo + (hi - lo) * self.next()
-        }
-    }
+    use crate::math::xorshift::XorShift32 as Rng;
 
     /// Random quads near the default scene's cloth: positions in the unit box, unnormalised
     /// normals and tangents (some zero, some facing away), UV footprints from a tenth of a cell
@@ -244,11 +232,11 @@ mod tests {
             for x in &mut lane[..10] {
                 *x = rng.range(-1.0, 1.0);
             }
-            lane[T + 3] = if rng.next() < 0.5 { -1.0 } else { 1.0 };
+            lane[T + 3] = if rng.unit() < 0.5 { -1.0 } else { 1.0 };
             lane[UV] = u0 + step * (l & 1) as f32 * rng.range(0.5, 1.5);
             lane[UV + 1] = v0 + step * (l >> 1) as f32 * rng.range(0.5, 1.5);
         }
-        match (rng.next() * 40.0) as u32 {
+        match (rng.unit() * 40.0) as u32 {
             0 => q.vary[1][N..N + 3].copy_from_slice(&[0.0; 3]),
             1 => q.vary[2][UV] = f32::NAN,
             2 => q.vary[3][UV + 1] = 3.0e9,
