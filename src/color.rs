@@ -58,21 +58,26 @@ const BUCKETS: usize = (0x3f80_0000u32 >> 16) as usize;
 
 /// The thresholds and, per bucket, the code of the bucket's first float.
 struct Tables {
-    t: [f32; 256],
-    first: Vec<u8>,
+    /// [`thresholds`] and a last entry of +∞, so that the count may look one past `T_255`.
+    t: [f32; 257],
+    /// One more bucket than [`BUCKETS`]: the one of 1.0, where every value at or above 1 is
+    /// clamped, with code 255.
+    first: Box<[u8; BUCKETS + 1]>,
 }
 
 fn tables() -> &'static Tables {
     static TABLES: OnceLock<Tables> = OnceLock::new();
     TABLES.get_or_init(|| {
-        let t = *thresholds();
-        let first: Vec<u8> = (0..BUCKETS)
-            .map(|b| encode_with(&t, f32::from_bits((b as u32) << 16)))
-            .collect();
-        for (b, &code) in first.iter().enumerate() {
+        let mut t = [f32::INFINITY; 257];
+        t[..256].copy_from_slice(thresholds());
+        let mut first = Box::new([0u8; BUCKETS + 1]);
+        for (b, code) in first.iter_mut().enumerate() {
+            *code = encode_with(thresholds(), f32::from_bits((b as u32) << 16));
+        }
+        for (b, &code) in first[..BUCKETS].iter().enumerate() {
             let last = f32::from_bits(((b as u32) << 16) | 0xffff);
             assert!(
-                encode_with(&t, last) - code <= 2,
+                encode_with(thresholds(), last) - code <= 2,
                 "bucket {b} holds more than two thresholds"
             );
         }
@@ -86,21 +91,20 @@ pub fn encode_channel(c: f32) -> u8 {
     encode_fast(tables(), c)
 }
 
-#[inline]
+/// Without a branch (the channels of neighbouring lit pixels fall on both sides of 0 and 1
+/// unpredictably): the value is clamped to `[0, 1]` in its bits, then looked up.
+#[inline(always)]
 fn encode_fast(tab: &Tables, c: f32) -> u8 {
-    // NaN fails `c > 0` and goes to 0 with the negatives.
-    if c.is_nan() || c <= 0.0 {
-        return 0;
-    }
-    if c >= 1.0 {
-        return 255;
-    }
-    let k = tab.first[(c.to_bits() >> 16) as usize];
-    // At most two thresholds follow within the bucket; `k + 1 ≤ 255` whenever one exists,
-    // since T_255 < 1. Clamping the index keeps the lookups in range for k = 255.
-    let next = |i: u8| tab.t[(i as usize + 1).min(255)];
-    let k = k + ((c >= next(k)) & (k < 255)) as u8;
-    k + ((c >= next(k)) & (k < 255)) as u8
+    // `max` returns the other operand for NaN, so NaN and the negatives become a zero (of
+    // either sign: the mask clears it); everything from 1.0 up, +∞ included, becomes 1.0,
+    // whose bucket has code 255 and whose next threshold is +∞.
+    const ONE: u32 = 0x3f80_0000;
+    let bits = (c.max(0.0).to_bits() & 0x7fff_ffff).min(ONE);
+    let x = f32::from_bits(bits);
+    let k = tab.first[(bits >> 16) as usize] as usize;
+    // At most two thresholds follow within the bucket (checked when the table is built).
+    let k = k + (x >= tab.t[k + 1]) as usize;
+    (k + (x >= tab.t[k + 1]) as usize) as u8
 }
 
 /// The definition: the number of thresholds `≤ c`, by binary search.
@@ -181,6 +185,11 @@ mod tests {
         }
         for c in [
             f32::NAN,
+            -f32::NAN,
+            0.0,
+            -0.0,
+            f32::from_bits(1),
+            f32::MAX,
             f32::INFINITY,
             f32::NEG_INFINITY,
             f32::MIN_POSITIVE,

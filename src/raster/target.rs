@@ -68,16 +68,22 @@ pub fn resolve_pixel<S: Shader>(shader: &S, c: Vec3) -> [u8; 3] {
 ///
 /// With `unwritten = Some((depth, clear))` a pixel whose depth is still [`DEPTH_CLEAR`] is the
 /// clear colour whatever its colour entry holds: with a LESS test every written pixel has a
-/// finite depth (z/w ≤ 1 after clipping), so the colour buffer need not be cleared.
+/// finite depth (z/w ≤ 1 after clipping), so the colour buffer need not be cleared. Such
+/// pixels get the clear colour's bytes, encoded once per row, and leave the cache to the
+/// surface.
 #[inline]
 pub fn resolve_row<S: Shader>(shader: &S, src: &[Vec3], unwritten: Option<(&[f32], Vec3)>, dst: &mut [u8]) {
+    let background = unwritten.map(|(depth, clear)| (depth, resolve_pixel(shader, clear)));
     let mut last_key = None;
     let mut last = [0u8; 3];
     for (i, out) in dst.chunks_exact_mut(3).enumerate() {
-        let c = match unwritten {
-            Some((depth, clear)) if depth[i] == DEPTH_CLEAR => clear,
-            _ => src[i],
-        };
+        if let Some((depth, bytes)) = background
+            && depth[i] == DEPTH_CLEAR
+        {
+            out.copy_from_slice(&bytes);
+            continue;
+        }
+        let c = src[i];
         let key = c.to_array().map(f32::to_bits);
         if last_key != Some(key) {
             last = resolve_pixel(shader, c);
