@@ -148,15 +148,15 @@ fn front_end(c: &mut Criterion) {
         m: (&s.material).into(),
     };
     let clip = raster::vertex::run(&shader, &mesh.vertices);
-    let (tris, _) = raster::setup::run::<Phong>(&clip, &mesh.triangles, &cfg);
+    let (batch, _) = raster::setup::run::<Phong>(&clip, &mesh.triangles, &cfg);
     c.bench_function("stage/vertex", |b| {
         b.iter(|| black_box(raster::vertex::run(&shader, &mesh.vertices).len()))
     });
     c.bench_function("stage/clip_setup", |b| {
-        b.iter(|| black_box(raster::setup::run::<Phong>(&clip, &mesh.triangles, &cfg).0.len()))
+        b.iter(|| black_box(raster::setup::run::<Phong>(&clip, &mesh.triangles, &cfg).0.tris.len()))
     });
     c.bench_function("stage/bin", |b| {
-        b.iter(|| black_box(raster::bin::bin(&tris, &cfg).lists.len()))
+        b.iter(|| black_box(raster::bin::bin(&batch.tris, &cfg).lists.len()))
     });
 }
 

@@ -98,13 +98,17 @@ impl Target<'_> {
 pub const LANE_DX: [i32; 4] = [0, 1, 0, 1];
 pub const LANE_DY: [i32; 4] = [0, 0, 1, 1];
 
+/// The edge values `e[i][l]` of edge `i` at lane `l` of one quad.
+pub type Lanes = [[i64; 4]; 3];
+
 /// The coverage mask of a quad (bit `l` = lane `l`) from its edge values, with the fill rule.
 #[inline(always)]
-pub fn coverage(tri: &Triangle, e: &[[i64; 4]; 3]) -> u32 {
+pub fn coverage(tri: &Triangle, e: &Lanes) -> u32 {
+    let bias = tri.bias.map(i64::from);
     let mut mask = 0;
     for l in 0..4 {
         // Inside ⇔ every biased edge value is ≥ 0 ⇔ their bitwise OR has no sign bit.
-        let any_out = (e[0][l] + tri.edges[0].bias) | (e[1][l] + tri.edges[1].bias) | (e[2][l] + tri.edges[2].bias);
+        let any_out = (e[0][l] + bias[0]) | (e[1][l] + bias[1]) | (e[2][l] + bias[2]);
         mask |= ((any_out >= 0) as u32) << l;
     }
     mask
@@ -113,14 +117,14 @@ pub fn coverage(tri: &Triangle, e: &[[i64; 4]; 3]) -> u32 {
 /// The edge values `e[i][l]` of the quad whose top-left pixel is `(qx, qy)`, each evaluated
 /// from scratch (the tiled walk steps them incrementally; integers, so the values are equal).
 #[inline(always)]
-pub fn edges_at(tri: &Triangle, qx: i32, qy: i32) -> [[i64; 4]; 3] {
+pub fn edges_at(tri: &Triangle, qx: i32, qy: i32) -> Lanes {
     tri.edges
         .map(|edge| core::array::from_fn(|l| edge.at(qx + LANE_DX[l], qy + LANE_DY[l])))
 }
 
 /// Screen-space barycentrics and depth of each lane (z/w is affine in screen space).
 #[inline(always)]
-pub fn lane_depths(tri: &Triangle, e: &[[i64; 4]; 3]) -> ([[f32; 3]; 4], [f32; 4]) {
+pub fn lane_depths(tri: &Triangle, e: &Lanes) -> ([[f32; 3]; 4], [f32; 4]) {
     let mut bary = [[0.0f32; 3]; 4];
     let mut z = [0.0f32; 4];
     for l in 0..4 {
@@ -136,21 +140,24 @@ pub fn lane_depths(tri: &Triangle, e: &[[i64; 4]; 3]) -> ([[f32; 3]; 4], [f32; 4
 }
 
 /// Perspective-correct varyings (interpolate attr/w and 1/w, divide): every varying at the
-/// lanes in `shaded`, the shader's [`Shader::DERIVATIVES`] at the others.
+/// lanes in `shaded`, the shader's [`Shader::DERIVATIVES`] at the others. `vary` is the
+/// triangle's ([`super::setup::Batch::vary_of`]).
 #[inline(always)]
-pub fn interpolate<S: Shader>(tri: &Triangle, bary: &[[f32; 3]; 4], shaded: u32) -> Quad {
+pub fn interpolate<S: Shader>(tri: &Triangle, vary: &[f32], bary: &[[f32; 3]; 4], shaded: u32) -> Quad {
     let mut quad = Quad {
         vary: [[0.0; MAX_VARYINGS]; 4],
     };
-    interpolate_into::<S>(tri, bary, shaded, &mut quad);
+    interpolate_into::<S>(tri, vary, bary, shaded, &mut quad);
     quad
 }
 
 /// [`interpolate`] into an existing quad, leaving the slots it does not need as they were (no
 /// shader reads them), so that the deferred path neither clears nor copies 256-byte quads.
 #[inline(always)]
-pub fn interpolate_into<S: Shader>(tri: &Triangle, bary: &[[f32; 3]; 4], shaded: u32, quad: &mut Quad) {
+pub fn interpolate_into<S: Shader>(tri: &Triangle, vary: &[f32], bary: &[[f32; 3]; 4], shaded: u32, quad: &mut Quad) {
     if S::VARYINGS > 0 {
+        let n = S::VARYINGS;
+        let v = [&vary[..n], &vary[n..2 * n], &vary[2 * n..3 * n]];
         for l in 0..4 {
             let p = [
                 bary[l][0] * tri.inv_w[0],
@@ -158,7 +165,7 @@ pub fn interpolate_into<S: Shader>(tri: &Triangle, bary: &[[f32; 3]; 4], shaded:
                 bary[l][2] * tri.inv_w[2],
             ];
             let r = 1.0 / (p[0] + p[1] + p[2]);
-            let lerp = |k: usize| (p[0] * tri.vary[0][k] + p[1] * tri.vary[1][k] + p[2] * tri.vary[2][k]) * r;
+            let lerp = |k: usize| (p[0] * v[0][k] + p[1] * v[1][k] + p[2] * v[2][k]) * r;
             if shaded & (1 << l) != 0 {
                 for k in 0..S::VARYINGS {
                     quad.vary[l][k] = lerp(k);
@@ -200,15 +207,15 @@ pub fn lanes(mut mask: u32) -> impl Iterator<Item = usize> {
 }
 
 /// Depth-tests, interpolates, shades and writes the covered lanes (`mask`) of the quad whose
-/// top-left pixel is `(qx, qy)`; `e[i][l]` is edge `i` at lane `l`. Returns how many lanes
-/// were shaded.
+/// top-left pixel is `(qx, qy)`; `e[i][l]` is edge `i` at lane `l`, and `vary` the
+/// triangle's varyings. Returns how many lanes were shaded.
 #[inline(always)]
 pub fn shade_quad<S: Shader>(
     shader: &S,
     tri: &Triangle,
-    qx: i32,
-    qy: i32,
-    e: &[[i64; 4]; 3],
+    vary: &[f32],
+    (qx, qy): (i32, i32),
+    e: &Lanes,
     mut mask: u32,
     target: &mut Target<'_>,
 ) -> u64 {
@@ -219,7 +226,7 @@ pub fn shade_quad<S: Shader>(
             return 0;
         }
     }
-    let quad = interpolate::<S>(tri, &bary, mask);
+    let quad = interpolate::<S>(tri, vary, &bary, mask);
     let frags: [Fragment<'_>; 4] = core::array::from_fn(|l| Fragment {
         quad: &quad,
         lane: l,

@@ -19,7 +19,7 @@ pub fn draw<S: Shader>(
     cfg: &RasterConfig,
 ) -> (image::RgbImage, Stats) {
     let clip = vertex::run(shader, vertices);
-    let (tris, mut stats) = setup::run::<S>(&clip, triangles, cfg);
+    let (batch, mut stats) = setup::run::<S>(&clip, triangles, cfg);
     let (w, h) = (cfg.width as i32, cfg.height as i32);
     let mut buf = Buffers::new(cfg.width as usize * cfg.height as usize, shader.clear_color());
     let mut target = Target {
@@ -29,7 +29,7 @@ pub fn draw<S: Shader>(
         y0: 0,
         stride: cfg.width as usize,
     };
-    for tri in &tris {
+    for (i, tri) in batch.tris.iter().enumerate() {
         for qy in (tri.y0 & !1..=tri.y1).step_by(2) {
             for qx in (tri.x0 & !1..=tri.x1).step_by(2) {
                 let mut e = [[0i64; 4]; 3];
@@ -45,7 +45,8 @@ pub fn draw<S: Shader>(
                     }
                 }
                 if mask != 0 {
-                    stats.pixels_shaded += fragment::shade_quad(shader, tri, qx, qy, &e, mask, &mut target);
+                    stats.pixels_shaded +=
+                        fragment::shade_quad(shader, tri, batch.vary_of(i), (qx, qy), &e, mask, &mut target);
                 }
             }
         }

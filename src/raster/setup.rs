@@ -22,7 +22,7 @@
 use super::bin::{self as bins, Bins};
 use super::clip::{self, ClipVolume, Clipped};
 use super::vertex::ClipVertex;
-use super::{Cull, MAX_VARYINGS, RasterConfig, Shader, Stats};
+use super::{Cull, RasterConfig, Shader, Stats};
 use rayon::prelude::*;
 
 /// Half-extent of the guard band in pixels (see the module docs for why it bounds overflow).
@@ -32,45 +32,63 @@ const SUB: f32 = (1u32 << super::SUBPIXEL_BITS) as f32;
 const HALF: i64 = 1 << (super::SUBPIXEL_BITS - 1);
 
 /// One edge function, pre-scaled so that it is evaluated at pixel centres with integer pixel
-/// coordinates: `E(x, y) = a·x + b·y + c`.
+/// coordinates: `E(x, y) = a·x + b·y + c` with `a = 256·da`, `b = 256·db`.
+///
+/// `da` and `db` are the edge's extents in 1/256 px, below 2^29 by the guard band, so they are
+/// kept in `i32`: a set-up triangle is 96 bytes, and the tiles, which read each one once per
+/// tile it touches, stream a third of the memory they would with `i64` steps and varyings
+/// inline (those live in [`Batch::vary`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Edge {
-    pub a: i64,
-    pub b: i64,
     pub c: i64,
-    /// 0 for a top-left edge, −1 otherwise: inside ⇔ `E + bias ≥ 0`.
-    pub bias: i64,
+    da: i32,
+    db: i32,
 }
 
 impl Edge {
-    /// The edge `p → q` (snapped 1/256-px coordinates).
-    fn new(p: [i64; 2], q: [i64; 2]) -> Edge {
+    /// The edge `p → q` (snapped 1/256-px coordinates), and its fill-rule bias: 0 for a
+    /// top-left edge, −1 otherwise, so that inside ⇔ `E + bias ≥ 0`.
+    fn new(p: [i64; 2], q: [i64; 2]) -> (Edge, i8) {
         let a = p[1] - q[1];
         let b = q[0] - p[0];
         let c = p[0] * q[1] - p[1] * q[0];
         let top_left = a > 0 || (a == 0 && b > 0);
-        let s = 1i64 << super::SUBPIXEL_BITS;
-        Edge {
-            a: a * s,
-            b: b * s,
+        debug_assert!(a.abs() < 1 << 29 && b.abs() < 1 << 29, "outside the guard band");
+        let edge = Edge {
             c: c + HALF * a + HALF * b,
-            bias: if top_left { 0 } else { -1 },
-        }
+            da: a as i32,
+            db: b as i32,
+        };
+        (edge, if top_left { 0 } else { -1 })
+    }
+
+    /// `∂E/∂x`: the change from one pixel centre to the next on the right.
+    #[inline(always)]
+    pub fn a(&self) -> i64 {
+        (self.da as i64) << super::SUBPIXEL_BITS
+    }
+
+    /// `∂E/∂y`: the change from one pixel centre to the next below.
+    #[inline(always)]
+    pub fn b(&self) -> i64 {
+        (self.db as i64) << super::SUBPIXEL_BITS
     }
 
     /// The edge function at the centre of pixel `(x, y)`.
     #[inline(always)]
     pub fn at(&self, x: i32, y: i32) -> i64 {
-        self.a * x as i64 + self.b * y as i64 + self.c
+        self.a() * x as i64 + self.b() * y as i64 + self.c
     }
 }
 
-/// A triangle ready to rasterize.
+/// A triangle ready to rasterize; its varyings are in its [`Batch`].
 #[derive(Clone, Copy, Debug)]
 pub struct Triangle {
     /// `edges[i]` is the edge opposite vertex `i`, so `edges[i](p) / area` is the barycentric
     /// weight of vertex `i` at `p` (in screen space).
     pub edges: [Edge; 3],
+    /// Each edge's fill-rule bias (see [`Edge::new`]).
+    pub bias: [i8; 3],
     /// Inclusive pixel bounding box, clipped to the viewport; never empty.
     pub x0: i32,
     pub y0: i32,
@@ -84,20 +102,23 @@ pub struct Triangle {
     pub inv_area: f32,
     /// Whether the triangle faces the viewer (counter-clockwise in NDC, as in OpenGL).
     pub front: bool,
-    pub vary: [[f32; MAX_VARYINGS]; 3],
 }
 
-/// Clips and sets up every triangle into one list, in submission order (the naive oracle's
+/// Clips and sets up every triangle into one batch, in submission order (the naive oracle's
 /// input). Chunks run in parallel and are concatenated in order, so the list is the same for
 /// any thread count.
-pub fn run<S: Shader>(clip: &[ClipVertex], triangles: &[[u32; 3]], cfg: &RasterConfig) -> (Vec<Triangle>, Stats) {
+pub fn run<S: Shader>(clip: &[ClipVertex], triangles: &[[u32; 3]], cfg: &RasterConfig) -> (Batch, Stats) {
     let mut batches = Vec::new();
     let stats = run_binned::<S>(clip, triangles, cfg, &mut batches, false);
-    let mut tris = Vec::new();
+    let mut all = Batch {
+        nvary: S::VARYINGS,
+        ..Batch::default()
+    };
     for b in &batches {
-        tris.extend_from_slice(&b.tris);
+        all.tris.extend_from_slice(&b.tris);
+        all.vary.extend_from_slice(&b.vary);
     }
-    (tris, stats)
+    (all, stats)
 }
 
 /// Triangles per parallel setup chunk.
@@ -107,7 +128,22 @@ const CHUNK: usize = 2048;
 #[derive(Default)]
 pub struct Batch {
     pub tris: Vec<Triangle>,
+    /// The varyings of `tris[i]`'s three vertices, `nvary` floats each, in the vertex order
+    /// of its edges: [`Batch::vary_of`]. Kept apart from the triangles, so that coverage and
+    /// depth, which need none of them, do not stream them through the cache.
+    pub vary: Vec<f32>,
+    /// The shader's [`Shader::VARYINGS`].
+    pub nvary: usize,
     pub bins: Bins,
+}
+
+impl Batch {
+    /// The varyings of triangle `i`: vertex `j`'s are `[j·nvary, (j + 1)·nvary)`.
+    #[inline(always)]
+    pub fn vary_of(&self, i: usize) -> &[f32] {
+        let n = 3 * self.nvary;
+        &self.vary[i * n..i * n + n]
+    }
 }
 
 /// Clips, sets up and (with `bin`) bins every triangle, one [`Batch`] per chunk of `CHUNK`
@@ -128,11 +164,13 @@ pub fn run_binned<S: Shader>(
         .zip(batches.par_iter_mut())
         .map(|(chunk, out)| {
             out.tris.clear();
+            out.vary.clear();
+            out.nvary = S::VARYINGS;
             let mut stats = Stats::default();
             for t in chunk {
                 let v = [&clip[t[0] as usize], &clip[t[1] as usize], &clip[t[2] as usize]];
                 stats.triangles_in += 1;
-                clip_and_setup(&vol, v, S::VARYINGS, cfg, &mut out.tris, &mut stats);
+                clip_and_setup(&vol, v, cfg, out, &mut stats);
             }
             if bin {
                 bins::bin_into(&out.tris, cfg, &mut out.bins);
@@ -152,33 +190,26 @@ pub fn clip_volume(cfg: &RasterConfig) -> ClipVolume {
     ClipVolume::new(gx, gy)
 }
 
-/// Clips one triangle and appends the set-up pieces to `out`.
-pub fn clip_and_setup(
-    vol: &ClipVolume,
-    v: [&ClipVertex; 3],
-    nvary: usize,
-    cfg: &RasterConfig,
-    out: &mut Vec<Triangle>,
-    stats: &mut Stats,
-) {
+/// Clips one triangle and appends the set-up pieces, with their varyings, to `out`.
+pub fn clip_and_setup(vol: &ClipVolume, v: [&ClipVertex; 3], cfg: &RasterConfig, out: &mut Batch, stats: &mut Stats) {
+    let mut push = |piece: [&ClipVertex; 3], stats: &mut Stats| {
+        if let Some((t, order)) = setup(piece, cfg) {
+            out.tris.push(t);
+            for i in order {
+                out.vary.extend_from_slice(&piece[i].vary[..out.nvary]);
+            }
+            stats.triangles_drawn += 1;
+        }
+    };
     let codes = [vol.outcode(v[0].pos), vol.outcode(v[1].pos), vol.outcode(v[2].pos)];
     match clip::classify(codes) {
-        Clipped::Inside => {
-            if let Some(t) = setup(v, cfg) {
-                out.push(t);
-                stats.triangles_drawn += 1;
-            }
-        }
+        Clipped::Inside => push(v, stats),
         Clipped::Outside => {}
         Clipped::Cut => {
             stats.triangles_clipped += 1;
-            let poly = clip::clip_triangle(vol, v, codes[0] | codes[1] | codes[2], nvary);
+            let poly = clip::clip_triangle(vol, v, codes[0] | codes[1] | codes[2], out.nvary);
             for i in 1..poly.len.saturating_sub(1) {
-                let piece = [&poly.verts[0], &poly.verts[i], &poly.verts[i + 1]];
-                if let Some(t) = setup(piece, cfg) {
-                    out.push(t);
-                    stats.triangles_drawn += 1;
-                }
+                push([&poly.verts[0], &poly.verts[i], &poly.verts[i + 1]], stats);
             }
         }
     }
@@ -207,9 +238,10 @@ fn snap(v: &ClipVertex, half_w: f32, half_h: f32) -> ([i64; 2], f32, f32) {
     (p, v.pos.z * inv_w, inv_w)
 }
 
-/// Sets up one triangle that lies inside the clip volume. `None` if it has zero area, is culled,
-/// or covers no pixel centre of the viewport.
-pub fn setup(v: [&ClipVertex; 3], cfg: &RasterConfig) -> Option<Triangle> {
+/// Sets up one triangle that lies inside the clip volume, and gives the order of its vertices
+/// in it (the order of its varyings). `None` if it has zero area, is culled, or covers no pixel
+/// centre of the viewport.
+pub fn setup(v: [&ClipVertex; 3], cfg: &RasterConfig) -> Option<(Triangle, [usize; 3])> {
     let (half_w, half_h) = (cfg.width as f32 * 0.5, cfg.height as f32 * 0.5);
     let s = [
         snap(v[0], half_w, half_h),
@@ -245,8 +277,10 @@ pub fn setup(v: [&ClipVertex; 3], cfg: &RasterConfig) -> Option<Triangle> {
     if x0 > x1 || y0 > y1 {
         return None;
     }
-    Some(Triangle {
-        edges: [Edge::new(p[1], p[2]), Edge::new(p[2], p[0]), Edge::new(p[0], p[1])],
+    let edges = [Edge::new(p[1], p[2]), Edge::new(p[2], p[0]), Edge::new(p[0], p[1])];
+    let tri = Triangle {
+        edges: edges.map(|e| e.0),
+        bias: edges.map(|e| e.1),
         x0: x0 as i32,
         y0: y0 as i32,
         x1: x1 as i32,
@@ -255,8 +289,8 @@ pub fn setup(v: [&ClipVertex; 3], cfg: &RasterConfig) -> Option<Triangle> {
         inv_w: order.map(|i| s[i].2),
         inv_area: 1.0 / area.abs() as f32,
         front,
-        vary: order.map(|i| v[i].vary),
-    })
+    };
+    Some((tri, order))
 }
 
 #[cfg(test)]
@@ -285,19 +319,19 @@ mod tests {
         // Positive-area triangle (0,0) → (1,0) → (0,1) in y-down screen space: v0→v1 is its top
         // edge, v2→v0 its left edge, v1→v2 its bottom-right edge.
         let (a, b, c) = ([0, 0], [256, 0], [0, 256]);
-        assert_eq!(Edge::new(a, b).bias, 0);
-        assert_eq!(Edge::new(c, a).bias, 0);
-        assert_eq!(Edge::new(b, c).bias, -1);
+        assert_eq!(Edge::new(a, b).1, 0);
+        assert_eq!(Edge::new(c, a).1, 0);
+        assert_eq!(Edge::new(b, c).1, -1);
         // Reversed edges (as the neighbouring triangle sees them) flip the rule.
-        assert_eq!(Edge::new(b, a).bias, -1);
-        assert_eq!(Edge::new(a, c).bias, -1);
-        assert_eq!(Edge::new(c, b).bias, 0);
+        assert_eq!(Edge::new(b, a).1, -1);
+        assert_eq!(Edge::new(a, c).1, -1);
+        assert_eq!(Edge::new(c, b).1, 0);
     }
 
     #[test]
     fn edge_at_pixel_centre_matches_orient2d() {
         let (p, q) = ([300, 700], [2000, -50]);
-        let e = Edge::new(p, q);
+        let (e, _) = Edge::new(p, q);
         for (x, y) in [(0, 0), (3, 9), (-4, 2), (17, 1)] {
             let c = [x as i64 * 256 + 128, y as i64 * 256 + 128];
             let orient = (q[0] - p[0]) * (c[1] - p[1]) - (q[1] - p[1]) * (c[0] - p[0]);

@@ -11,7 +11,7 @@
 //! is the same for any thread count and any (even) tile size.
 
 use super::bin::{Grid, TileRect};
-use super::fragment::{self, Fragment, Quad, Target};
+use super::fragment::{self, Fragment, Lanes, Quad, Target};
 use super::setup::{Batch, Triangle};
 use super::target::{Buffers, NO_TRIANGLE, resolve_row};
 use super::{Blend, MAX_VARYINGS, RasterConfig, Shader};
@@ -159,34 +159,71 @@ fn render_tile<S: Shader>(shader: &S, batches: &[Batch], t: usize, rect: TileRec
         visibility(batches, t, rect, &mut target, &mut buf.ids);
         return shade_visible(shader, batches, rect, &mut target, &buf.ids);
     }
-    let mut shaded = 0;
+    let mut sink = Forward {
+        shader,
+        target: &mut target,
+        vary: &[],
+        shaded: 0,
+    };
     for b in batches {
         for &i in &b.bins.lists[t] {
-            let tri = &b.tris[i as usize];
-            walk(tri, rect, |qx, qy, e, mask| {
-                shaded += fragment::shade_quad(shader, tri, qx, qy, e, mask, &mut target);
-            });
+            sink.vary = b.vary_of(i as usize);
+            walk(&b.tris[i as usize], rect, &mut sink);
         }
     }
-    shaded
+    sink.shaded
+}
+
+/// What a tile does with each quad of a triangle that covers a pixel.
+trait Quads {
+    /// The quad whose top-left pixel is `(qx, qy)`, its edge values and its coverage mask.
+    fn quad(&mut self, tri: &Triangle, qx: i32, qy: i32, e: &Lanes, mask: u32);
+}
+
+/// The forward path: every quad is depth-tested and shaded as it comes.
+struct Forward<'a, 'b, S> {
+    shader: &'a S,
+    target: &'a mut Target<'b>,
+    /// The varyings of the triangle being walked.
+    vary: &'a [f32],
+    shaded: u64,
+}
+
+impl<S: Shader> Quads for Forward<'_, '_, S> {
+    #[inline(always)]
+    fn quad(&mut self, tri: &Triangle, qx: i32, qy: i32, e: &Lanes, mask: u32) {
+        self.shaded += fragment::shade_quad(self.shader, tri, self.vary, (qx, qy), e, mask, self.target);
+    }
+}
+
+/// The visibility pass's sink: the LESS test, recording the id of the triangle that passes.
+struct Visible<'a, 'b> {
+    target: &'a mut Target<'b>,
+    ids: &'a mut [u32],
+    id: u32,
+}
+
+impl Quads for Visible<'_, '_> {
+    #[inline(always)]
+    fn quad(&mut self, tri: &Triangle, qx: i32, qy: i32, e: &Lanes, mask: u32) {
+        let (_, z) = fragment::lane_depths(tri, e);
+        for l in fragment::lanes(fragment::depth_pass(self.target, qx, qy, &z, mask)) {
+            let px = self.target.index(qx + fragment::LANE_DX[l], qy + fragment::LANE_DY[l]);
+            self.target.depth[px] = z[l];
+            self.ids[px] = self.id;
+        }
+    }
 }
 
 /// The visibility pass: the forward path's LESS depth test, recording which triangle passed
 /// last at each pixel instead of shading it.
 fn visibility(batches: &[Batch], t: usize, rect: TileRect, target: &mut Target<'_>, ids: &mut [u32]) {
+    let mut sink = Visible { target, ids, id: 0 };
     for (bi, b) in batches.iter().enumerate() {
         for &i in &b.bins.lists[t] {
             debug_assert!(i < 1 << TRI_BITS);
-            let id = (bi as u32) << TRI_BITS | i;
-            let tri = &b.tris[i as usize];
-            walk(tri, rect, |qx, qy, e, mask| {
-                let (_, z) = fragment::lane_depths(tri, e);
-                for l in fragment::lanes(fragment::depth_pass(target, qx, qy, &z, mask)) {
-                    let px = target.index(qx + fragment::LANE_DX[l], qy + fragment::LANE_DY[l]);
-                    target.depth[px] = z[l];
-                    ids[px] = id;
-                }
-            });
+            sink.id = (bi as u32) << TRI_BITS | i;
+            walk(&b.tris[i as usize], rect, &mut sink);
         }
     }
 }
@@ -246,11 +283,15 @@ fn shade_visible<S: Shader>(
             if id == NO_TRIANGLE {
                 continue;
             }
-            let tri = &batches[(id >> TRI_BITS) as usize].tris[(id & ((1 << TRI_BITS) - 1)) as usize];
+            let (b, i) = (
+                &batches[(id >> TRI_BITS) as usize],
+                (id & ((1 << TRI_BITS) - 1)) as usize,
+            );
+            let tri = &b.tris[i];
             let lane = (x & 1) as usize | ((y & 1) as usize) << 1;
             let e = fragment::edges_at(tri, x & !1, y & !1);
             let (bary, z) = fragment::lane_depths(tri, &e);
-            fragment::interpolate_into::<S>(tri, &bary, 1 << lane, &mut quads[n]);
+            fragment::interpolate_into::<S>(tri, b.vary_of(i), &bary, 1 << lane, &mut quads[n]);
             meta[n] = Pending {
                 px,
                 x,
@@ -273,10 +314,14 @@ fn shade_visible<S: Shader>(
     shaded
 }
 
-/// Walks the part of a triangle's bounding box inside `rect` in 2×2 quads, handing `quad` the
+/// Walks the part of a triangle's bounding box inside `rect` in 2×2 quads, handing `sink` the
 /// top-left pixel, the edge values and the coverage mask of each quad that covers a pixel.
+///
+/// Scalar `i64` on purpose: stepping the lanes as `i32` vectors (with a per-walk range check,
+/// and a fall-back for large triangles) measured no faster on this scene's ~8-pixel triangles,
+/// whose cost is in the per-triangle and per-row overhead, not in the additions.
 #[inline]
-fn walk(tri: &Triangle, rect: TileRect, mut quad: impl FnMut(i32, i32, &[[i64; 4]; 3], u32)) {
+fn walk(tri: &Triangle, rect: TileRect, sink: &mut impl Quads) {
     // Quads are aligned to even pixel coordinates everywhere, so tile origins (multiples of an
     // even tile size) never split one.
     let x0 = tri.x0.max(rect.x0) & !1;
@@ -284,6 +329,7 @@ fn walk(tri: &Triangle, rect: TileRect, mut quad: impl FnMut(i32, i32, &[[i64; 4
     let x1 = tri.x1.min(rect.x1 - 1);
     let y1 = tri.y1.min(rect.y1 - 1);
     let [e0, e1, e2] = tri.edges;
+    let (a, b) = ([e0.a(), e1.a(), e2.a()], [e0.b(), e1.b(), e2.b()]);
     let mut row = [e0.at(x0, y0), e1.at(x0, y0), e2.at(x0, y0)];
     let mut qy = y0;
     while qy <= y1 {
@@ -291,9 +337,9 @@ fn walk(tri: &Triangle, rect: TileRect, mut quad: impl FnMut(i32, i32, &[[i64; 4
         let mut qx = x0;
         while qx <= x1 {
             let lanes = [
-                [e[0], e[0] + e0.a, e[0] + e0.b, e[0] + e0.a + e0.b],
-                [e[1], e[1] + e1.a, e[1] + e1.b, e[1] + e1.a + e1.b],
-                [e[2], e[2] + e2.a, e[2] + e2.b, e[2] + e2.a + e2.b],
+                [e[0], e[0] + a[0], e[0] + b[0], e[0] + a[0] + b[0]],
+                [e[1], e[1] + a[1], e[1] + b[1], e[1] + a[1] + b[1]],
+                [e[2], e[2] + a[2], e[2] + b[2], e[2] + a[2] + b[2]],
             ];
             let mut mask = fragment::coverage(tri, &lanes);
             // Lanes past the tile's right or bottom edge belong to no one (odd frame sizes).
@@ -304,12 +350,12 @@ fn walk(tri: &Triangle, rect: TileRect, mut quad: impl FnMut(i32, i32, &[[i64; 4
                 mask &= 0b0011;
             }
             if mask != 0 {
-                quad(qx, qy, &lanes, mask);
+                sink.quad(tri, qx, qy, &lanes, mask);
             }
-            e = [e[0] + 2 * e0.a, e[1] + 2 * e1.a, e[2] + 2 * e2.a];
+            e = [e[0] + 2 * a[0], e[1] + 2 * a[1], e[2] + 2 * a[2]];
             qx += 2;
         }
-        row = [row[0] + 2 * e0.b, row[1] + 2 * e1.b, row[2] + 2 * e2.b];
+        row = [row[0] + 2 * b[0], row[1] + 2 * b[1], row[2] + 2 * b[2]];
         qy += 2;
     }
 }
