@@ -128,15 +128,27 @@ pub fn lane_depths(tri: &Triangle, e: &Lanes) -> ([[f32; 3]; 4], [f32; 4]) {
     let mut bary = [[0.0f32; 3]; 4];
     let mut z = [0.0f32; 4];
     for l in 0..4 {
-        let b = [
-            e[0][l] as f32 * tri.inv_area,
-            e[1][l] as f32 * tri.inv_area,
-            e[2][l] as f32 * tri.inv_area,
-        ];
-        z[l] = b[0] * tri.z[0] + b[1] * tri.z[1] + b[2] * tri.z[2];
-        bary[l] = b;
+        (bary[l], z[l]) = bary_depth(tri, [e[0][l], e[1][l], e[2][l]]);
     }
     (bary, z)
+}
+
+/// The barycentrics and depth of one pixel from its three edge values.
+#[inline(always)]
+pub fn bary_depth(tri: &Triangle, e: [i64; 3]) -> ([f32; 3], f32) {
+    let b = [
+        e[0] as f32 * tri.inv_area,
+        e[1] as f32 * tri.inv_area,
+        e[2] as f32 * tri.inv_area,
+    ];
+    (b, b[0] * tri.z[0] + b[1] * tri.z[1] + b[2] * tri.z[2])
+}
+
+/// [`bary_depth`] of pixel `(x, y)`: lane `(x & 1) + 2·(y & 1)` of [`lane_depths`] of the quad
+/// that holds it, the same bits (the edge values are the same integers).
+#[inline(always)]
+pub fn pixel_depth(tri: &Triangle, x: i32, y: i32) -> ([f32; 3], f32) {
+    bary_depth(tri, tri.edges.map(|e| e.at(x, y)))
 }
 
 /// Perspective-correct varyings (interpolate attr/w and 1/w, divide): every varying at the
@@ -155,26 +167,33 @@ pub fn interpolate<S: Shader>(tri: &Triangle, vary: &[f32], bary: &[[f32; 3]; 4]
 /// shader reads them), so that the deferred path neither clears nor copies 256-byte quads.
 #[inline(always)]
 pub fn interpolate_into<S: Shader>(tri: &Triangle, vary: &[f32], bary: &[[f32; 3]; 4], shaded: u32, quad: &mut Quad) {
+    for l in 0..4 {
+        let slots = if shaded & (1 << l) != 0 {
+            0..S::VARYINGS
+        } else {
+            S::DERIVATIVES
+        };
+        interpolate_lane::<S>(tri, vary, &bary[l], slots, &mut quad.vary[l]);
+    }
+}
+
+/// The varyings `slots` of one lane, from its barycentrics: what [`interpolate_into`] does for
+/// each lane, and what the deferred path calls for just the lanes a pixel needs.
+#[inline(always)]
+pub fn interpolate_lane<S: Shader>(
+    tri: &Triangle,
+    vary: &[f32],
+    bary: &[f32; 3],
+    slots: core::ops::Range<usize>,
+    out: &mut [f32; MAX_VARYINGS],
+) {
     if S::VARYINGS > 0 {
         let n = S::VARYINGS;
         let v = [&vary[..n], &vary[n..2 * n], &vary[2 * n..3 * n]];
-        for l in 0..4 {
-            let p = [
-                bary[l][0] * tri.inv_w[0],
-                bary[l][1] * tri.inv_w[1],
-                bary[l][2] * tri.inv_w[2],
-            ];
-            let r = 1.0 / (p[0] + p[1] + p[2]);
-            let lerp = |k: usize| (p[0] * v[0][k] + p[1] * v[1][k] + p[2] * v[2][k]) * r;
-            if shaded & (1 << l) != 0 {
-                for k in 0..S::VARYINGS {
-                    quad.vary[l][k] = lerp(k);
-                }
-            } else {
-                for k in S::DERIVATIVES {
-                    quad.vary[l][k] = lerp(k);
-                }
-            }
+        let p = [bary[0] * tri.inv_w[0], bary[1] * tri.inv_w[1], bary[2] * tri.inv_w[2]];
+        let r = 1.0 / (p[0] + p[1] + p[2]);
+        for k in slots {
+            out[k] = (p[0] * v[0][k] + p[1] * v[1][k] + p[2] * v[2][k]) * r;
         }
     }
 }

@@ -228,10 +228,10 @@ fn visibility(batches: &[Batch], t: usize, rect: TileRect, target: &mut Target<'
     }
 }
 
-/// The shading pass: every visible pixel once, in batches of four for
-/// [`Shader::fragments`]. Each pixel brings its own quad (its lane with every varying,
-/// the others with the derivative varyings), interpolated from its triangle exactly as the
-/// forward path interpolates it.
+/// The shading pass: every visible pixel once, in batches of [`BATCH`] for
+/// [`Shader::fragments`]. Each pixel brings its own quad: its lane with every varying and,
+/// if the shader takes derivatives, its row and column partners with the derivative varyings,
+/// each lane interpolated from its triangle exactly as the forward path interpolates it.
 fn shade_visible<S: Shader>(
     shader: &S,
     batches: &[Batch],
@@ -289,15 +289,23 @@ fn shade_visible<S: Shader>(
             );
             let tri = &b.tris[i];
             let lane = (x & 1) as usize | ((y & 1) as usize) << 1;
-            let e = fragment::edges_at(tri, x & !1, y & !1);
-            let (bary, z) = fragment::lane_depths(tri, &e);
-            fragment::interpolate_into::<S>(tri, b.vary_of(i), &bary, 1 << lane, &mut quads[n]);
+            let vary = b.vary_of(i);
+            let (bary, depth) = fragment::pixel_depth(tri, x, y);
+            fragment::interpolate_lane::<S>(tri, vary, &bary, 0..S::VARYINGS, &mut quads[n].vary[lane]);
+            if !S::DERIVATIVES.is_empty() {
+                // `ddx` of this lane reads its row partner (`lane ^ 1`), `ddy` its column
+                // partner (`lane ^ 2`); the diagonal lane is read by neither.
+                for (partner, px, py) in [(lane ^ 1, x ^ 1, y), (lane ^ 2, x, y ^ 1)] {
+                    let (bary, _) = fragment::pixel_depth(tri, px, py);
+                    fragment::interpolate_lane::<S>(tri, vary, &bary, S::DERIVATIVES, &mut quads[n].vary[partner]);
+                }
+            }
             meta[n] = Pending {
                 px,
                 x,
                 y,
                 lane,
-                depth: z[lane],
+                depth,
                 front: tri.front,
             };
             n += 1;
