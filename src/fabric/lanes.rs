@@ -92,7 +92,7 @@ impl Model {
             (
                 fade(each(|i| cells[i] * n_s), 0.25, 0.5),
                 fade(cells, 0.25, 0.5),
-                each(|i| 1.0 - fade(cells, 0.35, 0.7)[i]),
+                fade(cells, 0.35, 0.7).map(|f| 1.0 - f),
             )
         } else {
             ([1.0; N], [1.0; N], [0.0; N])

@@ -69,7 +69,9 @@ pub fn pow_lanes<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
     let n: [i32; N] = each(|i| ((hx[i] >> 23) - 0x7f) + past[i] as i32);
     let ix: [i32; N] = each(|i| (j[i] | 0x3f80_0000) - if past[i] { 0x0080_0000 } else { 0 });
     let ax: [f32; N] = each(|i| f32::from_bits(ix[i] as u32));
-    let bp: [f32; N] = each(|i| BP[k[i]]);
+    // The tables of two, as selects: an index per lane would be a gather.
+    let pick = |table: [f32; 2], i: usize| if k[i] == 1 { table[1] } else { table[0] };
+    let bp: [f32; N] = each(|i| pick(BP, i));
 
     // s = s_h + s_l = (ax − bp) / (ax + bp).
     let u: [f32; N] = each(|i| ax[i] - bp[i]);
@@ -98,10 +100,10 @@ pub fn pow_lanes<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
     let p_h: [f32; N] = each(|i| keep(u[i] + v[i], 0xffff_f000));
     let p_l: [f32; N] = each(|i| v[i] - (p_h[i] - u[i]));
     let z_h: [f32; N] = each(|i| CP_H * p_h[i]);
-    let z_l: [f32; N] = each(|i| CP_L * p_h[i] + p_l[i] * CP + DP_L[k[i]]);
+    let z_l: [f32; N] = each(|i| CP_L * p_h[i] + p_l[i] * CP + pick(DP_L, i));
     let t: [f32; N] = each(|i| n[i] as f32);
-    let t1: [f32; N] = each(|i| keep(((z_h[i] + z_l[i]) + DP_H[k[i]]) + t[i], 0xffff_f000));
-    let t2: [f32; N] = each(|i| z_l[i] - (((t1[i] - t[i]) - DP_H[k[i]]) - z_h[i]));
+    let t1: [f32; N] = each(|i| keep(((z_h[i] + z_l[i]) + pick(DP_H, i)) + t[i], 0xffff_f000));
+    let t2: [f32; N] = each(|i| z_l[i] - (((t1[i] - t[i]) - pick(DP_H, i)) - z_h[i]));
 
     // y·log2(x) = p_h + p_l, with y split so that y1·t1 is exact.
     let y1: [f32; N] = each(|i| keep(y[i], 0xffff_f000));
@@ -115,16 +117,20 @@ pub fn pow_lanes<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
     // 2^(p_h + p_l): split off the integer n nearest to z when |z| > ½.
     let iz: [i32; N] = each(|i| jz[i] & 0x7fff_ffff);
     let big: [bool; N] = each(|i| iz[i] > 0x3f00_0000);
-    let kz: [i32; N] = each(|i| (iz[i] >> 23) - 0x7f);
-    let nz: [i32; N] = each(|i| jz[i].wrapping_add(0x0080_0000i32.wrapping_shr((kz[i] + 1) as u32)));
-    let kn: [i32; N] = each(|i| ((nz[i] & 0x7fff_ffff) >> 23) - 0x7f);
-    let tn: [f32; N] = each(|i| f32::from_bits(nz[i] as u32 & !(0x007f_ffffu32.wrapping_shr(kn[i] as u32))));
+    // libm adds ½ to |z| in z's own bits (`jz + (0x0080_0000 >> (k + 1))`) and masks off the
+    // fraction, with shifts by a per-lane amount, which SSE2 does not have. That is |z| rounded
+    // half away from zero (a sum that crosses a power of two overshoots it by less than 1, and
+    // stays below the next integer), so here it is `trunc(|z|)` plus whether the exact
+    // fraction `|z| − trunc(|z|)` is at least ½: the same integer on every lane where it is
+    // used (|z| < 150 there).
+    let az: [f32; N] = each(|i| f32::from_bits(iz[i] as u32));
+    let whole: [i32; N] = each(|i| az[i] as i32);
+    let n_z: [i32; N] = each(|i| whole[i] + (az[i] - whole[i] as f32 >= 0.5) as i32);
     let m: [i32; N] = each(|i| {
-        let m = ((nz[i] & 0x007f_ffff) | 0x0080_0000).wrapping_shr((23 - kn[i]) as u32);
-        let m = if jz[i] < 0 { m.wrapping_neg() } else { m };
+        let m = if jz[i] < 0 { -n_z[i] } else { n_z[i] };
         if big[i] { m } else { 0 }
     });
-    let p_h: [f32; N] = each(|i| if big[i] { p_h[i] - tn[i] } else { p_h[i] });
+    let p_h: [f32; N] = each(|i| if big[i] { p_h[i] - m[i] as f32 } else { p_h[i] });
     let t: [f32; N] = each(|i| keep(p_l[i] + p_h[i], 0xffff_8000));
     let u: [f32; N] = each(|i| t[i] * LG2_H);
     let v: [f32; N] = each(|i| (p_l[i] - (t[i] - p_h[i])) * LG2 + t[i] * LG2_L);
