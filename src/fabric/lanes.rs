@@ -60,10 +60,23 @@ fn pow5(x: f32) -> f32 {
     x2 * x2 * x
 }
 
-/// [`super::noise::uniform`] (its hash is integer arithmetic: exact in lanes by nature).
+/// [`super::noise::uniform`] in lanes (its hash is integer arithmetic: exact in lanes by
+/// nature), of the low 32 bits of the index and the extra key.
 #[inline(always)]
-fn uniform(warp: bool, index: i64, seed: u32, extra: i64) -> f32 {
-    super::noise::uniform(warp, index, seed, extra)
+fn uniform<const N: usize>(warp: [bool; N], index: [u32; N], seed: u32, extra: [u32; N]) -> [f32; N] {
+    each(|i| super::noise::uniform_bits(warp[i], index[i], seed, extra[i]))
+}
+
+/// The low 32 bits of `x as i64` for integer-valued `x` (`floor`'s), as SIMD converts them:
+/// through `i32` when every lane fits (`x as i64` is the same integer then), else lane by lane.
+#[inline(always)]
+fn low_bits<const N: usize>(x: [f32; N]) -> [u32; N] {
+    let fits: [bool; N] = each(|i| x[i].abs() < 2_147_483_648.0);
+    if fits.contains(&false) {
+        each(|i| x[i] as i64 as u32)
+    } else {
+        each(|i| x[i] as i32 as u32)
+    }
 }
 
 impl Model {
@@ -169,27 +182,25 @@ impl Model {
             [1.0; N]
         };
 
-        // noise::factor, then its fading with the band.
-        let noise: [f32; N] = each(|i| {
-            let (index, along) = if warp[i] {
-                (end[i], big_v[i])
-            } else {
-                (pick[i], big_u[i])
-            };
-            let mut f = 1.0 + self.noise * (uniform(warp[i], index, self.seed, 0) - 0.5);
-            if self.slub > 0.0 {
-                let t = along * self.slub_freq;
-                let k = floor([t])[0];
-                let s = t - k;
-                let s = s * s * (3.0 - 2.0 * s);
-                let (a, b) = (
-                    uniform(warp[i], index, self.seed, 1 + k as i64),
-                    uniform(warp[i], index, self.seed, 2 + k as i64),
-                );
-                f *= 1.0 + self.slub * (a + (b - a) * s - 0.5);
-            }
-            1.0 + (f - 1.0) * (1.0 - mix[i])
-        });
+        // noise::factor, then its fading with the band. The keys `1 + k` and `2 + k` of the
+        // slub's knots are i64 sums, whose low 32 bits are those of k plus 1 and 2.
+        let index: [u32; N] = each(|i| if warp[i] { end[i] } else { pick[i] } as u32);
+        let grain = uniform(warp, index, self.seed, [0; N]);
+        let mut f: [f32; N] = each(|i| 1.0 + self.noise * (grain[i] - 0.5));
+        if self.slub > 0.0 {
+            let along = select(warp, big_v, big_u);
+            let t: [f32; N] = each(|i| along[i] * self.slub_freq);
+            let k = floor(t);
+            let s: [f32; N] = each(|i| {
+                let s = t[i] - k[i];
+                s * s * (3.0 - 2.0 * s)
+            });
+            let knot = low_bits(k);
+            let a = uniform(warp, index, self.seed, each(|i| knot[i].wrapping_add(1)));
+            let b = uniform(warp, index, self.seed, each(|i| knot[i].wrapping_add(2)));
+            f = each(|i| f[i] * (1.0 + self.slub * (a[i] + (b[i] - a[i]) * s[i] - 0.5)));
+        }
+        let noise: [f32; N] = each(|i| 1.0 + (f[i] - 1.0) * (1.0 - mix[i]));
         let zero = [0.0; N];
         Points {
             warp,

@@ -3,7 +3,7 @@
 //! the thread. Deterministic: a hash of the thread index and a seed, the same on every platform.
 
 /// A 32-bit integer hash (the finaliser of MurmurHash3) of a thread key.
-#[inline]
+#[inline(always)]
 fn hash(mut x: u32) -> u32 {
     x ^= x >> 16;
     x = x.wrapping_mul(0x85eb_ca6b);
@@ -16,7 +16,14 @@ fn hash(mut x: u32) -> u32 {
 /// A uniform value in [0, 1) for (thread kind, index, seed, extra).
 #[inline]
 pub fn uniform(warp: bool, index: i64, seed: u32, extra: i64) -> f32 {
-    let k = hash(index as u32 ^ hash(seed ^ ((warp as u32) << 31) ^ hash(extra as u32).wrapping_mul(0x9e37_79b9)));
+    uniform_bits(warp, index as u32, seed, extra as u32)
+}
+
+/// [`uniform`] of the low 32 bits of `index` and `extra`, which are all the hash reads: the
+/// form the lane model uses, where 32-bit lanes vectorise and 64-bit ones do not.
+#[inline(always)]
+pub fn uniform_bits(warp: bool, index: u32, seed: u32, extra: u32) -> f32 {
+    let k = hash(index ^ hash(seed ^ ((warp as u32) << 31) ^ hash(extra).wrapping_mul(0x9e37_79b9)));
     (k >> 8) as f32 * (1.0 / 16_777_216.0)
 }
 
