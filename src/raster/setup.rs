@@ -114,6 +114,8 @@ pub fn run<S: Shader>(clip: &[ClipVertex], triangles: &[[u32; 3]], cfg: &RasterC
         nvary: S::VARYINGS,
         ..Batch::default()
     };
+    all.tris.reserve_exact(batches.iter().map(|b| b.tris.len()).sum());
+    all.vary.reserve_exact(batches.iter().map(|b| b.vary.len()).sum());
     for b in &batches {
         all.tris.extend_from_slice(&b.tris);
         all.vary.extend_from_slice(&b.vary);
