@@ -32,12 +32,7 @@ pub fn draw<S: Shader>(
     for (i, tri) in batch.tris.iter().enumerate() {
         for qy in (tri.y0 & !1..=tri.y1).step_by(2) {
             for qx in (tri.x0 & !1..=tri.x1).step_by(2) {
-                let mut e = [[0i64; 4]; 3];
-                for (i, edge) in tri.edges.iter().enumerate() {
-                    for l in 0..4 {
-                        e[i][l] = edge.at(qx + LANE_DX[l], qy + LANE_DY[l]);
-                    }
-                }
+                let e = fragment::edges_at(tri, qx, qy);
                 let mut mask = fragment::coverage(tri, &e);
                 for l in 0..4 {
                     if qx + LANE_DX[l] >= w || qy + LANE_DY[l] >= h {
