@@ -104,7 +104,13 @@ pub type Lanes = [[i64; 4]; 3];
 /// The coverage mask of a quad (bit `l` = lane `l`) from its edge values, with the fill rule.
 #[inline(always)]
 pub fn coverage(tri: &Triangle, e: &Lanes) -> u32 {
-    let bias = tri.bias.map(i64::from);
+    coverage_biased(tri.bias, e)
+}
+
+/// [`coverage`] with the triangle's fill-rule biases given.
+#[inline(always)]
+pub fn coverage_biased(bias: [i8; 3], e: &Lanes) -> u32 {
+    let bias = bias.map(i64::from);
     let mut mask = 0;
     for l in 0..4 {
         // Inside ⇔ every biased edge value is ≥ 0 ⇔ their bitwise OR has no sign bit.

@@ -27,6 +27,7 @@ pub mod clip;
 pub mod fragment;
 pub mod naive;
 pub mod setup;
+pub mod step;
 pub mod target;
 pub mod tile;
 pub mod vertex;

@@ -296,6 +296,29 @@ pub fn setup(v: [&ClipVertex; 3], cfg: &RasterConfig) -> Option<(Triangle, [usiz
 }
 
 #[cfg(test)]
+impl Triangle {
+    /// A triangle on snapped 1/256-px points, put in positive order as [`setup`] does, with no
+    /// viewport: for tests of what the walk computes from its edges.
+    pub(crate) fn for_test(p: [[i64; 2]; 3]) -> Triangle {
+        let area = (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]);
+        let p = if area >= 0 { p } else { [p[0], p[2], p[1]] };
+        let edges = [Edge::new(p[1], p[2]), Edge::new(p[2], p[0]), Edge::new(p[0], p[1])];
+        Triangle {
+            edges: edges.map(|e| e.0),
+            bias: edges.map(|e| e.1),
+            x0: i32::MIN,
+            y0: i32::MIN,
+            x1: i32::MAX,
+            y1: i32::MAX,
+            z: [0.0; 3],
+            inv_w: [1.0; 3],
+            inv_area: 1.0 / area.abs().max(1) as f32,
+            front: true,
+        }
+    }
+}
+
+#[cfg(test)]
 mod tests {
     use super::*;
 

@@ -13,6 +13,7 @@
 use super::bin::{Grid, TileRect};
 use super::fragment::{self, Fragment, Lanes, Quad, Target};
 use super::setup::{Batch, Triangle};
+use super::step::Stepper;
 use super::target::{Buffers, NO_TRIANGLE, resolve_row};
 use super::{Blend, MAX_VARYINGS, RasterConfig, Shader};
 use rayon::prelude::*;
@@ -336,34 +337,26 @@ fn walk(tri: &Triangle, rect: TileRect, sink: &mut impl Quads) {
     let y0 = tri.y0.max(rect.y0) & !1;
     let x1 = tri.x1.min(rect.x1 - 1);
     let y1 = tri.y1.min(rect.y1 - 1);
-    let [e0, e1, e2] = tri.edges;
-    let (a, b) = ([e0.a(), e1.a(), e2.a()], [e0.b(), e1.b(), e2.b()]);
-    let mut row = [e0.at(x0, y0), e1.at(x0, y0), e2.at(x0, y0)];
+    let step = Stepper::new(tri);
+    let mut row = step.at(tri, x0, y0);
     let mut qy = y0;
     while qy <= y1 {
+        // Lanes past the tile's right or bottom edge belong to no one (odd frame sizes).
+        let rows = if qy + 1 >= rect.y1 { 0b0011 } else { 0b1111 };
         let mut e = row;
         let mut qx = x0;
         while qx <= x1 {
-            let lanes = [
-                [e[0], e[0] + a[0], e[0] + b[0], e[0] + a[0] + b[0]],
-                [e[1], e[1] + a[1], e[1] + b[1], e[1] + a[1] + b[1]],
-                [e[2], e[2] + a[2], e[2] + b[2], e[2] + a[2] + b[2]],
-            ];
-            let mut mask = fragment::coverage(tri, &lanes);
-            // Lanes past the tile's right or bottom edge belong to no one (odd frame sizes).
+            let mut mask = step.mask(&e) & rows;
             if qx + 1 >= rect.x1 {
                 mask &= 0b0101;
             }
-            if qy + 1 >= rect.y1 {
-                mask &= 0b0011;
-            }
             if mask != 0 {
-                sink.quad(tri, qx, qy, &lanes, mask);
+                sink.quad(tri, qx, qy, &step.lanes(&e), mask);
             }
-            e = [e[0] + 2 * a[0], e[1] + 2 * a[1], e[2] + 2 * a[2]];
+            e = step.right(&e);
             qx += 2;
         }
-        row = [row[0] + 2 * b[0], row[1] + 2 * b[1], row[2] + 2 * b[2]];
+        row = step.down(&row);
         qy += 2;
     }
 }
