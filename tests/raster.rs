@@ -67,6 +67,28 @@ impl Shader for Id {
     }
 }
 
+/// Depth-tested ids: the vertex's id is its depth too (nearer for larger ids), and the red
+/// byte. `DEFERRED` picks the tiles' deferred path (visibility pass, then shading).
+struct Nearest<const DEFERRED: bool>(Count);
+
+impl<const D: bool> Shader for Nearest<D> {
+    type Vertex = Px;
+    const VARYINGS: usize = 1;
+    const DEFERRED: bool = D;
+    const ENCODING: Encoding = Encoding::Direct;
+    fn vertex(&self, v: &Px) -> ClipVertex {
+        let mut c = self.0.vertex(v);
+        c.pos.z = 0.9 - v.id / 16.0;
+        c
+    }
+    fn fragment(&self, f: &Fragment<'_>) -> Vec3 {
+        Vec3::new(f.get(0) / 255.0, 0.0, 0.0)
+    }
+    fn clear_color(&self) -> Vec3 {
+        Vec3::ZERO
+    }
+}
+
 fn cfg(w: u32, h: u32, tile: u32) -> RasterConfig {
     RasterConfig {
         width: w,
@@ -266,6 +288,43 @@ fn odd_frame_sizes_and_every_tile_size_agree_with_the_oracle() {
     let reference = counts(&v, &tris, 37, 35, 8);
     for tile in [10, 16, 34, 64] {
         assert_eq!(counts(&v, &tris, 37, 35, tile), reference, "tile {tile}");
+    }
+}
+
+/// The depth-tested paths at an odd frame size, where quads hang over the right and bottom
+/// edges of the frame: forward and deferred tiles, every tile size, equal to the oracle.
+#[test]
+fn odd_frame_sizes_keep_the_depth_test_of_the_oracle() {
+    let (w, h) = (37, 35);
+    // Three overlapping triangles, drawn far to near and then near to far, each reaching past
+    // the frame's right and bottom edges.
+    let mut v = Vec::new();
+    for (id, dx) in [1.0, 3.0, 2.0, 5.0, 4.0].into_iter().zip([0.0, 6.0, 3.0, -5.0, 9.0]) {
+        v.extend([
+            pid(dx - 2.0, 3.0, id),
+            pid(dx + 60.0, 8.0, id),
+            pid(dx + 20.0, 60.0, id),
+        ]);
+    }
+    let tris: Vec<[u32; 3]> = (0..5).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
+    let count = || Count {
+        w: w as f32,
+        h: h as f32,
+    };
+    let (reference, _) = raster::naive::draw(&Nearest::<false>(count()), &v, &tris, &cfg(w, h, 8));
+    let seen: std::collections::BTreeSet<u8> = reference.pixels().map(|p| p.0[0]).collect();
+    assert_eq!(
+        seen,
+        [0, 1, 2, 3, 4, 5].into(),
+        "every id shows somewhere, and the background"
+    );
+    let corner = |img: &image::RgbImage| img.get_pixel(w - 1, h - 1).0[0];
+    assert_ne!(corner(&reference), 0, "the frame's last pixel is covered");
+    for tile in [8, 10, 16, 34, 64] {
+        let (forward, _) = raster::draw(&Nearest::<false>(count()), &v, &tris, &cfg(w, h, tile));
+        let (deferred, _) = raster::draw(&Nearest::<true>(count()), &v, &tris, &cfg(w, h, tile));
+        assert_eq!(forward, reference, "forward, tile {tile}");
+        assert_eq!(deferred, reference, "deferred, tile {tile}");
     }
 }
 

@@ -78,7 +78,9 @@ impl<'a> Fragment<'a> {
 }
 
 /// The pixels a quad may write: a window of the frame, row-major with `stride`, whose top-left
-/// pixel is `(x0, y0)`. A tile is one window; the naive oracle's whole frame is another.
+/// pixel is `(x0, y0)`. A tile is one window; the naive oracle's whole frame is another. Made
+/// by `target::Buffers::target`, whose padding to even sides puts all four pixels of every
+/// quad of the window in the buffers.
 pub struct Target<'a> {
     pub color: &'a mut [Vec3],
     pub depth: &'a mut [f32],
@@ -91,6 +93,15 @@ impl Target<'_> {
     #[inline(always)]
     pub fn index(&self, x: i32, y: i32) -> usize {
         (y - self.y0) as usize * self.stride + (x - self.x0) as usize
+    }
+
+    /// The four lanes of the quad at `(qx, qy)` in `buf`, a buffer of this target's shape.
+    #[inline(always)]
+    pub fn quad<T: Copy>(&self, buf: &[T], qx: i32, qy: i32) -> [T; 4] {
+        let i = self.index(qx, qy);
+        let s = self.stride;
+        let (top, bottom) = (&buf[i..i + 2], &buf[i + s..i + s + 2]);
+        [top[0], top[1], bottom[0], bottom[1]]
     }
 }
 
@@ -206,17 +217,29 @@ pub fn interpolate_lane<S: Shader>(
 
 /// The lanes of `mask` whose depth `z` passes the LESS test against the target (NaN fails).
 /// Every lane is compared, without a branch per lane (the lanes of small triangles are
-/// unpredictable); a lane outside the target (past an odd frame edge, never in `mask`)
-/// compares against −∞ and fails.
+/// unpredictable): the target's buffers are padded to even sides (`target::Buffers`), so all
+/// four pixels of a quad are there to read even where an odd frame edge cuts it.
 #[inline(always)]
 pub fn depth_pass(target: &Target<'_>, qx: i32, qy: i32, z: &[f32; 4], mask: u32) -> u32 {
+    let d = target.quad(target.depth, qx, qy);
     let mut pass = 0;
     for l in 0..4 {
-        let i = target.index(qx + LANE_DX[l], qy + LANE_DY[l]);
-        let d = target.depth.get(i).copied().unwrap_or(f32::NEG_INFINITY);
-        pass |= ((z[l] < d) as u32) << l;
+        pass |= ((z[l] < d[l]) as u32) << l;
     }
     mask & pass
+}
+
+/// Writes `value[l]` into lane `l`'s pixel of `buf` for the lanes in `mask` and leaves the
+/// others as they were: four stores, with no branch per lane. `buf` is row-major with
+/// `stride`, and `i` is the index of the quad's top-left pixel (see [`Target::quad`]).
+#[inline(always)]
+pub fn store_lanes<T: Copy>(buf: &mut [T], i: usize, stride: usize, mask: u32, value: [T; 4]) {
+    let (top, bottom) = buf[i..i + stride + 2].split_at_mut(stride);
+    let (top, bottom) = (&mut top[..2], &mut bottom[..2]);
+    for l in 0..4 {
+        let px = if l < 2 { &mut top[l] } else { &mut bottom[l - 2] };
+        *px = if mask & (1 << l) != 0 { value[l] } else { *px };
+    }
 }
 
 /// The lanes set in `mask`, in order.
@@ -261,18 +284,17 @@ pub fn shade_quad<S: Shader>(
         front: tri.front,
     });
     let colors = shader.fragments(&frags, mask);
-    let mut shaded = 0;
-    for l in lanes(mask) {
-        let c = colors[l];
-        let i = target.index(frags[l].x, frags[l].y);
-        match S::BLEND {
-            Blend::Replace => target.color[i] = c,
-            Blend::Add => target.color[i] += c,
+    let (i, stride) = (target.index(qx, qy), target.stride);
+    match S::BLEND {
+        Blend::Replace => store_lanes(target.color, i, stride, mask, colors),
+        Blend::Add => {
+            for l in lanes(mask) {
+                target.color[target.index(frags[l].x, frags[l].y)] += colors[l];
+            }
         }
-        if S::DEPTH_TEST {
-            target.depth[i] = z[l];
-        }
-        shaded += 1;
     }
-    shaded
+    if S::DEPTH_TEST {
+        store_lanes(target.depth, i, stride, mask, z);
+    }
+    u64::from(mask.count_ones())
 }

@@ -7,7 +7,7 @@
 //! [`shade_quad`](super::fragment::shade_quad) with the tiled pipeline, so the two must agree bit
 //! for bit; a difference means the tiled traversal (binning, tile clipping, stepping) is wrong.
 
-use super::fragment::{self, LANE_DX, LANE_DY, Target};
+use super::fragment::{self, LANE_DX, LANE_DY};
 use super::target::{Buffers, resolve_pixel};
 use super::{RasterConfig, Shader, Stats, setup, vertex};
 
@@ -21,14 +21,8 @@ pub fn draw<S: Shader>(
     let clip = vertex::run(shader, vertices);
     let (batch, mut stats) = setup::run::<S>(&clip, triangles, cfg);
     let (w, h) = (cfg.width as i32, cfg.height as i32);
-    let mut buf = Buffers::new(cfg.width as usize * cfg.height as usize, shader.clear_color());
-    let mut target = Target {
-        color: &mut buf.color,
-        depth: &mut buf.depth,
-        x0: 0,
-        y0: 0,
-        stride: cfg.width as usize,
-    };
+    let mut buf = Buffers::new(cfg.width as usize, cfg.height as usize, shader.clear_color());
+    let (mut target, _) = buf.target(0, 0);
     for (i, tri) in batch.tris.iter().enumerate() {
         for qy in (tri.y0 & !1..=tri.y1).step_by(2) {
             for qx in (tri.x0 & !1..=tri.x1).step_by(2) {
@@ -47,8 +41,10 @@ pub fn draw<S: Shader>(
         }
     }
     let mut img = image::RgbImage::new(cfg.width, cfg.height);
-    for (px, &c) in img.pixels_mut().zip(buf.color.iter()) {
-        px.0 = resolve_pixel(shader, c);
+    for (y, row) in img.rows_mut().enumerate() {
+        for (x, px) in row.enumerate() {
+            px.0 = resolve_pixel(shader, buf.color[y * buf.stride + x]);
+        }
     }
     (img, stats)
 }

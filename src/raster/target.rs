@@ -1,5 +1,6 @@
 //! Colour and depth buffers, and the resolve from linear f32 to 8-bit pixels.
 
+use super::fragment::Target;
 use super::{Encoding, Shader};
 use crate::color;
 use glam::Vec3;
@@ -11,28 +12,41 @@ pub const DEPTH_CLEAR: f32 = f32::INFINITY;
 /// The triangle id of a pixel no triangle covers (see [`Buffers::ids`]).
 pub const NO_TRIANGLE: u32 = u32::MAX;
 
-/// Colour and depth of a window of the frame (a tile, or the whole frame for the oracle).
+/// Colour and depth of a window of the frame (a tile, or the whole frame for the oracle), row
+/// major with [`Buffers::stride`]. Both sides are padded to even, so that every 2×2 quad at
+/// even coordinates inside the window has its four pixels in the buffers, however an odd frame
+/// edge cuts it: a quad's depths are read and written as four lanes with no per-lane branch
+/// (`fragment::depth_pass`). The padding is never covered (the coverage mask excludes pixels
+/// outside the frame) and never resolved.
 pub struct Buffers {
     pub color: Vec<Vec3>,
     pub depth: Vec<f32>,
     /// The visible triangle of each pixel (deferred tiles only; see `tile`).
     pub ids: Vec<u32>,
+    /// Pixels from one row to the next: the window's width, rounded up to even.
+    pub stride: usize,
 }
 
 impl Buffers {
-    pub fn new(pixels: usize, clear: Vec3) -> Self {
-        Buffers {
-            color: vec![clear; pixels],
-            depth: vec![DEPTH_CLEAR; pixels],
+    /// Buffers for a `width` × `height` window, cleared.
+    pub fn new(width: usize, height: usize, clear: Vec3) -> Self {
+        let mut b = Buffers {
+            color: Vec::new(),
+            depth: Vec::new(),
             ids: Vec::new(),
-        }
+            stride: 0,
+        };
+        b.reset(width, height, clear, true, false);
+        b
     }
 
-    /// Clears the first `pixels` entries for a new window, growing the buffers if needed; the
+    /// Clears the buffers for a new `width` × `height` window, growing them if needed; the
     /// tiled path keeps one `Buffers` per worker and reuses it for every tile it draws. With
     /// `color` false the colours are left as they are (the caller resolves unwritten pixels
     /// from the depth, see [`resolve_row`]); with `ids` the triangle ids are cleared too.
-    pub fn reset(&mut self, pixels: usize, clear: Vec3, color: bool, ids: bool) {
+    pub fn reset(&mut self, width: usize, height: usize, clear: Vec3, color: bool, ids: bool) {
+        self.stride = width.next_multiple_of(2);
+        let pixels = self.stride * height.next_multiple_of(2);
         if self.color.len() < pixels {
             self.color.resize(pixels, clear);
             self.depth.resize(pixels, DEPTH_CLEAR);
@@ -45,6 +59,20 @@ impl Buffers {
             self.ids.clear();
             self.ids.resize(pixels, NO_TRIANGLE);
         }
+    }
+
+    /// The quads' view of these buffers, for the window whose top-left pixel is `(x0, y0)`
+    /// (even, so that quads are aligned alike in the window and in the frame), and the ids.
+    pub fn target(&mut self, x0: i32, y0: i32) -> (Target<'_>, &mut [u32]) {
+        debug_assert!(x0 % 2 == 0 && y0 % 2 == 0 && self.stride % 2 == 0);
+        let target = Target {
+            color: &mut self.color,
+            depth: &mut self.depth,
+            x0,
+            y0,
+            stride: self.stride,
+        };
+        (target, &mut self.ids)
     }
 }
 

@@ -30,7 +30,7 @@ pub struct Scratch {
 impl Scratch {
     fn prepare(&mut self, threads: usize) {
         self.workers
-            .resize_with(threads.max(1), || Mutex::new(Buffers::new(0, glam::Vec3::ZERO)));
+            .resize_with(threads.max(1), || Mutex::new(Buffers::new(0, 0, glam::Vec3::ZERO)));
     }
 
     fn worker(&self) -> std::sync::MutexGuard<'_, Buffers> {
@@ -99,9 +99,9 @@ pub fn render<S: Shader>(
             let rect = grid.rect(t);
             let mut buf = scratch.worker();
             let shaded = render_tile(shader, batches, t, rect, &mut buf);
-            let w = rect.width();
+            let (w, stride) = (rect.width(), buf.stride);
             for y in 0..rect.height() {
-                let row = y * w..(y + 1) * w;
+                let row = y * stride..y * stride + w;
                 let unwritten = uncleared::<S>().then(|| (&buf.depth[row.clone()], shader.clear_color()));
                 // SAFETY: task `t` is the only one that draws tile `t`.
                 resolve_row(shader, &buf.color[row], unwritten, unsafe { canvas.row(rect, y) });
@@ -144,21 +144,16 @@ const MAX_BATCHES: usize = 1 << (32 - TRI_BITS - 1);
 fn render_tile<S: Shader>(shader: &S, batches: &[Batch], t: usize, rect: TileRect, buf: &mut Buffers) -> u64 {
     let defer = deferred::<S>() && batches.len() <= MAX_BATCHES;
     buf.reset(
-        rect.width() * rect.height(),
+        rect.width(),
+        rect.height(),
         shader.clear_color(),
         !uncleared::<S>(),
         defer,
     );
-    let mut target = Target {
-        color: &mut buf.color,
-        depth: &mut buf.depth,
-        x0: rect.x0,
-        y0: rect.y0,
-        stride: rect.width(),
-    };
+    let (mut target, ids) = buf.target(rect.x0, rect.y0);
     if defer {
-        visibility(batches, t, rect, &mut target, &mut buf.ids);
-        return shade_visible(shader, batches, rect, &mut target, &buf.ids);
+        visibility(batches, t, rect, &mut target, ids);
+        return shade_visible(shader, batches, rect, &mut target, ids);
     }
     let mut sink = Forward {
         shader,
@@ -208,7 +203,8 @@ impl Quads for Visible<'_, '_> {
     #[inline(always)]
     fn quad(&mut self, tri: &Triangle, qx: i32, qy: i32, e: &Lanes, mask: u32) {
         let (_, z) = fragment::lane_depths(tri, e);
-        for l in fragment::lanes(fragment::depth_pass(self.target, qx, qy, &z, mask)) {
+        let pass = fragment::depth_pass(self.target, qx, qy, &z, mask);
+        for l in fragment::lanes(pass) {
             let px = self.target.index(qx + fragment::LANE_DX[l], qy + fragment::LANE_DY[l]);
             self.target.depth[px] = z[l];
             self.ids[px] = self.id;
