@@ -8,6 +8,7 @@
 //! the vertex stage to the finished 8-bit framebuffer (PNG encoding excluded), in a thread pool
 //! built once per thread count.
 
+use crate::math::simd::Isa;
 use crate::mesh::Mesh;
 use crate::raster::{ClipVertex, Encoding, Fragment, RasterConfig, Shader};
 use crate::render::{self, RenderOptions};
@@ -60,10 +61,12 @@ pub struct Runner<'a> {
     pool: rayon::ThreadPool,
     pipeline: crate::raster::Pipeline,
     pub threads: usize,
+    /// The shading lanes' instruction set.
+    pub isa: Isa,
 }
 
 impl<'a> Runner<'a> {
-    pub fn new(scene: &'a Scene, mesh: &'a Mesh, threads: usize) -> Result<Runner<'a>> {
+    pub fn new(scene: &'a Scene, mesh: &'a Mesh, threads: usize, isa: Isa) -> Result<Runner<'a>> {
         let cfg = RasterConfig {
             width: scene.width,
             height: scene.height,
@@ -89,18 +92,20 @@ impl<'a> Runner<'a> {
             pool,
             pipeline: crate::raster::Pipeline::default(),
             threads,
+            isa,
         })
     }
 
     /// Renders job `j` of `JOBS` once: (seconds, pixels shaded, stage milliseconds).
     pub fn frame(&mut self, j: usize) -> (f64, u64, [f64; 3]) {
-        let u = Uniforms::new(self.scene);
+        let mut u = Uniforms::new(self.scene);
+        u.isa = self.isa;
         let m = (&self.scene.material).into();
         let model = crate::fabric::model::Model::new(&self.scene.fabric);
         let opts = RenderOptions {
             threads: self.threads,
             tile: self.cfg.tile,
-            naive: false,
+            ..RenderOptions::default()
         };
         let (mesh, cfg, p) = (self.mesh, &self.cfg, &mut self.pipeline);
         let r = self.pool.install(|| match j {
@@ -224,6 +229,8 @@ pub struct Report {
     pub triangles: usize,
     pub rounds: usize,
     pub warmup: usize,
+    /// The shading lanes' instruction set (`--simd`).
+    pub simd: &'static str,
     pub tables: Vec<ThreadTable>,
 }
 

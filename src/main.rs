@@ -7,6 +7,7 @@ use woven::fabric::FabricParams;
 use woven::fabric::mdf::Lobe;
 use woven::fabric::params::PRESETS;
 use woven::golden::{self, Manifest, Outcome};
+use woven::math::simd::Simd;
 use woven::plot::MdfPlot;
 use woven::raster::{MAX_SIDE, TILE_RANGE};
 use woven::render::{RenderOptions, render};
@@ -89,6 +90,9 @@ struct BenchArgs {
     /// Instead of Table 1: how the cost grows with the work.
     #[arg(long, value_enum)]
     sweep: Option<Sweep>,
+    /// Instruction set of the shading lanes (`auto`: AVX2 where the CPU has it).
+    #[arg(long, value_enum, default_value_t = Simd::Auto)]
+    simd: Simd,
 }
 
 #[derive(Args)]
@@ -189,6 +193,9 @@ struct RenderArgs {
     /// Use the naive reference rasterizer (slow; the same bits).
     #[arg(long)]
     naive: bool,
+    /// Instruction set of the shading lanes. The image does not depend on it.
+    #[arg(long, value_enum, default_value_t = Simd::Auto)]
+    simd: Simd,
     /// Print the effective scene as TOML and exit without rendering.
     #[arg(long)]
     print_scene: bool,
@@ -321,6 +328,7 @@ fn cmd_render(a: RenderArgs) -> Result<ExitCode> {
         threads: a.threads,
         tile: a.tile,
         naive: a.naive,
+        simd: a.simd,
     };
     let r = render(&scene, &mesh, &opts)?;
     woven::output::write_png(&a.output, &r.image)?;
@@ -331,13 +339,14 @@ fn cmd_render(a: RenderArgs) -> Result<ExitCode> {
         a.threads
     };
     println!(
-        "woven: {} {}x{} in {:.1} ms ({} threads, tile {}{}): {} triangles in, {} drawn ({} clipped), {} pixels shaded -> {}",
+        "woven: {} {}x{} in {:.1} ms ({} threads, tile {}, simd {}{}): {} triangles in, {} drawn ({} clipped), {} pixels shaded -> {}",
         scene.mode,
         scene.width,
         scene.height,
         r.seconds * 1e3,
         threads,
         a.tile,
+        a.simd.resolve().map_or("?", |i| i.name()),
         if a.naive { ", naive" } else { "" },
         s.triangles_in,
         s.triangles_drawn,
@@ -559,6 +568,7 @@ fn cmd_bench(a: BenchArgs) -> Result<ExitCode> {
         ));
     }
     let threads = parse_threads(&a.threads)?;
+    let isa = a.simd.resolve().map_err(|m| Error::invalid("--simd", m))?;
     let mut scene = match &a.scene {
         Some(p) => Scene::load(p)?,
         None => Scene::parse(BENCH_SCENE, std::path::Path::new("meshes/bench.toml"))?,
@@ -585,24 +595,25 @@ fn cmd_bench(a: BenchArgs) -> Result<ExitCode> {
         .map_or("meshes/bench.toml (built in)".to_string(), |p| p.display().to_string());
     let mesh = scene.load_mesh()?;
     if let Some(kind) = a.sweep {
-        return bench_sweep(kind, &scene, &mesh, &a, &threads);
+        return bench_sweep(kind, &scene, &mesh, &a, &threads, isa);
     }
     let frames = (threads.len() * (a.rounds + a.warmup) * 5) as u64;
     let bar = progress_bar(frames, "bench");
     let mut tables = Vec::new();
     for &t in &threads {
-        let mut runner = Runner::new(&scene, &mesh, t)?;
+        let mut runner = Runner::new(&scene, &mesh, t, isa)?;
         bar.set_message(format!("{} threads", runner.threads));
         tables.push(bench::table(&mut runner, a.rounds, a.warmup, || bar.inc(1)));
     }
     bar.finish_and_clear();
     let header = format!(
-        "woven bench: {scene_name}, {}x{}, {} triangles, {} rounds after {} warm-up",
+        "woven bench: {scene_name}, {}x{}, {} triangles, {} rounds after {} warm-up, simd {}",
         scene.width,
         scene.height,
         mesh.triangles.len(),
         a.rounds,
-        a.warmup
+        a.warmup,
+        isa.name()
     );
     for t in &tables {
         println!("{}", bench::format_table(t, &header));
@@ -621,6 +632,7 @@ fn cmd_bench(a: BenchArgs) -> Result<ExitCode> {
         triangles: mesh.triangles.len(),
         rounds: a.rounds,
         warmup: a.warmup,
+        simd: isa.name(),
         tables,
     };
     if let Some(p) = &a.json {
@@ -656,6 +668,7 @@ fn bench_sweep(
     mesh: &woven::mesh::Mesh,
     a: &BenchArgs,
     threads: &[usize],
+    isa: woven::math::simd::Isa,
 ) -> Result<ExitCode> {
     use woven::bench::{self, Runner};
     let all = *threads.last().expect("at least one thread count");
@@ -706,7 +719,7 @@ fn bench_sweep(
     let mut rows = Vec::new();
     for (label, x, s, m, t) in &points {
         bar.set_message(label.clone());
-        let mut runner = Runner::new(s, m, *t)?;
+        let mut runner = Runner::new(s, m, *t, isa)?;
         rows.push((
             label.clone(),
             *x,

@@ -8,6 +8,7 @@
 
 pub mod lanes;
 pub mod pow;
+pub mod simd;
 #[cfg(test)]
 pub(crate) mod xorshift;
 

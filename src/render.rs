@@ -3,6 +3,7 @@
 //! naive oracle in a thread pool of the requested size.
 
 use crate::fabric::model::Model;
+use crate::math::simd::Simd;
 use crate::mesh::Mesh;
 use crate::raster::{self, RasterConfig, Shader, Stats};
 use crate::scene::Scene;
@@ -22,6 +23,8 @@ pub struct RenderOptions {
     pub tile: u32,
     /// Use the naive reference rasterizer instead of the tiled one.
     pub naive: bool,
+    /// The instruction set of the shading lanes.
+    pub simd: Simd,
 }
 
 impl Default for RenderOptions {
@@ -30,6 +33,7 @@ impl Default for RenderOptions {
             threads: 0,
             tile: 64,
             naive: false,
+            simd: Simd::Auto,
         }
     }
 }
@@ -70,7 +74,8 @@ pub fn render(scene: &Scene, mesh: &Mesh, opts: &RenderOptions) -> Result<Render
         .num_threads(opts.threads)
         .build()
         .map_err(|e| Error::invalid("--threads", e))?;
-    let u = Uniforms::new(scene);
+    let mut u = Uniforms::new(scene);
+    u.isa = opts.simd.resolve().map_err(|m| Error::invalid("--simd", m))?;
     let m = (&scene.material).into();
     let model = Model::new(&scene.fabric);
     Ok(pool.install(|| match scene.mode {

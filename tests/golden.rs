@@ -1,10 +1,12 @@
 //! Every golden in `golden/manifest.toml` renders to exactly its PNG, with the tiled pipeline
-//! and with the naive oracle, for any thread count and tile size.
+//! in every instruction set this machine has (`math::simd`) and with the naive oracle, for any
+//! thread count and tile size.
 //!
 //! `WOVEN_BLESS=1 cargo test --release --test golden` rewrites the PNGs instead (never in CI).
 
 use std::path::{Path, PathBuf};
 use woven::golden::{self, Manifest, Outcome};
+use woven::math::simd::Simd;
 use woven::render::RenderOptions;
 
 fn dir() -> PathBuf {
@@ -23,23 +25,26 @@ fn goldens_match_exactly() {
     assert!(manifest.golden.len() >= 26);
     let figures = woven::figures::all(golden::FIGURE_SCALE);
     assert_eq!(figures.len(), 12, "Figs. 2a, 2b, 2c, 4, 6, 7a-d, 10, 11a, 11b");
-    let opts = RenderOptions::default();
-    let outcomes = manifest
-        .golden
-        .iter()
-        .map(|e| {
-            (
-                e.name.clone(),
-                golden::check(e, &dir(), &diff_dir(), bless, &opts).unwrap(),
-            )
-        })
-        .chain(figures.iter().map(|f| {
-            let name = format!("figure-{}", f.name);
-            (
+    let mut outcomes = Vec::new();
+    // Blessing writes the baseline's renders; the other sets are then held to them.
+    for (pass, simd) in Simd::available().into_iter().enumerate() {
+        let opts = RenderOptions {
+            simd,
+            ..RenderOptions::default()
+        };
+        let bless = bless && pass == 0;
+        for e in &manifest.golden {
+            let name = format!("{} ({})", e.name, simd.name());
+            outcomes.push((name, golden::check(e, &dir(), &diff_dir(), bless, &opts).unwrap()));
+        }
+        for f in &figures {
+            let name = format!("figure-{} ({})", f.name, simd.name());
+            outcomes.push((
                 name,
                 golden::check_figure(f, &dir(), &diff_dir(), bless, &opts).unwrap(),
-            )
-        }));
+            ));
+        }
+    }
     let mut failures = Vec::new();
     for (name, outcome) in outcomes {
         match outcome {
@@ -71,6 +76,7 @@ fn naive_oracle_matches_tiled_on_every_golden() {
                 &RenderOptions {
                     naive: true,
                     threads: 1,
+                    simd: Simd::Baseline,
                     ..Default::default()
                 },
             )
@@ -105,7 +111,7 @@ fn same_bytes_for_every_thread_count_and_tile_size() {
                         &RenderOptions {
                             threads,
                             tile,
-                            naive: false,
+                            ..RenderOptions::default()
                         },
                     )
                     .unwrap();

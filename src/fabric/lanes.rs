@@ -8,7 +8,7 @@
 use super::mdf::Lobe;
 use super::model::{FarField, Model};
 use crate::math::lanes::{V3, each, floor, select};
-use crate::math::pow::pow_lanes;
+use crate::math::pow::pow_lanes_inline as pow_lanes;
 use core::f32::consts::PI;
 
 /// [`super::model::Point`] for `N` points, the near-field part of it.
@@ -81,7 +81,7 @@ fn low_bits<const N: usize>(x: [f32; N]) -> [u32; N] {
 
 impl Model {
     /// [`Model::point`] for `N` points.
-    #[inline]
+    #[inline(always)]
     pub fn points<const N: usize>(&self, u: [f32; N], v: [f32; N], cells: [f32; N], full: bool) -> Points<N> {
         // weave::classify
         let g = &self.grid;
@@ -216,7 +216,7 @@ impl Model {
 
     /// [`Model::brdf`] for `N` points: the near field, mixed with the far field where the
     /// band asks for it (`full`: the proposed method's far field, else `aniso`'s).
-    #[inline]
+    #[inline(always)]
     #[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(mix <= 0)` is Model::brdf's test, NaN included
     pub fn brdf_lanes<const N: usize>(&self, p: &Points<N>, k1: V3<N>, k2: V3<N>, full: bool) -> V3<N> {
         let near = self.brdf_near(p, k1, k2);
@@ -231,6 +231,7 @@ impl Model {
 
     /// `Model::far`: the area-weighted warp, weft and gap BRDFs, each lobe widened by all of
     /// its deformation's variance, with the mean occlusion.
+    #[inline(always)]
     fn far_lanes<const N: usize>(&self, k1: V3<N>, k2: V3<N>, full: bool) -> V3<N> {
         let FarField { warp, weft, ao } = self.far_field(full);
         let [fw, ff, fg] = self.fractions;
@@ -251,7 +252,7 @@ impl Model {
     }
 
     /// [`Model::brdf`]'s near field for `N` points.
-    #[inline]
+    #[inline(always)]
     pub fn brdf_near<const N: usize>(&self, p: &Points<N>, k1: V3<N>, k2: V3<N>) -> V3<N> {
         let (n1, n2) = (k1.z, k2.z);
         // Model::eval tests the gap's horizon one way and brdf::eval the yarn's the other;

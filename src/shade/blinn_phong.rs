@@ -50,6 +50,20 @@ pub fn shade_lanes<const N: usize>(
     v: [Vec3; N],
     active: [bool; N],
 ) -> [Vec3; N] {
+    shade_lanes_in::<N, false>(u, m, p, n, v, active)
+}
+
+/// [`shade_lanes`]'s body. `AVX2` is true in the copies compiled for AVX2 (`math::simd`) only,
+/// which call `pow`'s AVX2 copy.
+#[inline(always)]
+fn shade_lanes_in<const N: usize, const AVX2: bool>(
+    u: &Uniforms,
+    m: &BlinnPhong,
+    p: [Vec3; N],
+    n: [Vec3; N],
+    v: [Vec3; N],
+    active: [bool; N],
+) -> [Vec3; N] {
     let (pv, nv, vv) = (V3::from_vecs(p), V3::from_vecs(n), V3::from_vecs(v));
     let mut c = V3::splat(u.ambient * m.albedo);
     for l in &u.lights {
@@ -63,6 +77,15 @@ pub fn shade_lanes<const N: usize>(
         let ndh = nv.dot(h);
         // Unlit lanes raise ½ to the shininess: a dummy on pow's fast path, never used.
         let ndh = select(lit, each(|i| ndh[i].max(0.0)), [0.5; N]);
+        #[cfg(target_arch = "x86_64")]
+        let spec = if AVX2 {
+            // SAFETY: `AVX2` is true only inside the `_avx2` copies below, which run only where
+            // the CPU has AVX2.
+            unsafe { math::pow::pow_lanes_avx2(ndh, [m.shininess; N]) }
+        } else {
+            math::pow::pow_lanes(ndh, [m.shininess; N])
+        };
+        #[cfg(not(target_arch = "x86_64"))]
         let spec = math::pow::pow_lanes(ndh, [m.shininess; N]);
         let add = e * (V3::splat(m.albedo).scale(ndl) + V3::splat(m.specular).scale(spec));
         c = V3::select(lit, c + add, c);
@@ -94,17 +117,12 @@ impl Shader for Gouraud {
     /// Both sides of eight vertices in one 16-lane [`shade_lanes`] call: lane `i` is the front
     /// of vertex `i`, lane `8 + i` its back, each equal to [`shade`] of that side.
     fn vertices(&self, v: &[Vertex; BATCH]) -> [ClipVertex; BATCH] {
-        let side = |i: usize| &v[i % BATCH];
-        let p: [Vec3; 2 * BATCH] = core::array::from_fn(|i| side(i).position);
-        let n: [Vec3; 2 * BATCH] = core::array::from_fn(|i| if i < BATCH { side(i).normal } else { -side(i).normal });
-        let view = p.map(|p| (self.u.eye - p).normalize_or_zero());
-        let c = shade_lanes(&self.u, &self.m, p, n, view, [true; 2 * BATCH]);
-        core::array::from_fn(|i| {
-            let mut out = self.u.clip(&v[i]);
-            out.vary[..3].copy_from_slice(&c[i].to_array());
-            out.vary[3..6].copy_from_slice(&c[BATCH + i].to_array());
-            out
-        })
+        #[cfg(target_arch = "x86_64")]
+        if self.u.isa.avx2() {
+            // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
+            return unsafe { self.vertices_avx2(v) };
+        }
+        self.vertices_in::<false>(v)
     }
 
     #[inline]
@@ -114,6 +132,30 @@ impl Shader for Gouraud {
 
     fn clear_color(&self) -> Vec3 {
         self.u.background
+    }
+}
+
+impl Gouraud {
+    /// [`Shader::vertices`] compiled for AVX2 (`math::simd`).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+    fn vertices_avx2(&self, v: &[Vertex; BATCH]) -> [ClipVertex; BATCH] {
+        self.vertices_in::<true>(v)
+    }
+
+    #[inline(always)]
+    fn vertices_in<const AVX2: bool>(&self, v: &[Vertex; BATCH]) -> [ClipVertex; BATCH] {
+        let side = |i: usize| &v[i % BATCH];
+        let p: [Vec3; 2 * BATCH] = core::array::from_fn(|i| side(i).position);
+        let n: [Vec3; 2 * BATCH] = core::array::from_fn(|i| if i < BATCH { side(i).normal } else { -side(i).normal });
+        let view = p.map(|p| (self.u.eye - p).normalize_or_zero());
+        let c = shade_lanes_in::<{ 2 * BATCH }, AVX2>(&self.u, &self.m, p, n, view, [true; 2 * BATCH]);
+        core::array::from_fn(|i| {
+            let mut out = self.u.clip(&v[i]);
+            out.vary[..3].copy_from_slice(&c[i].to_array());
+            out.vary[3..6].copy_from_slice(&c[BATCH + i].to_array());
+            out
+        })
     }
 }
 
@@ -143,13 +185,37 @@ impl Shader for Phong {
         shade(&self.u, &self.m, p, n, v)
     }
 
-    /// All the fragments in one [`shade_lanes`] call.
+    /// All the fragments in one [`shade_lanes`] call, in the instruction set of
+    /// [`Uniforms::isa`].
     #[inline]
     fn fragments<const N: usize>(&self, f: &[Fragment<'_>; N], mask: u32) -> [Vec3; N] {
+        #[cfg(target_arch = "x86_64")]
+        if self.u.isa.avx2() {
+            // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
+            return unsafe { self.fragments_avx2(f, mask) };
+        }
+        self.fragments_in::<N, false>(f, mask)
+    }
+
+    fn clear_color(&self) -> Vec3 {
+        self.u.background
+    }
+}
+
+impl Phong {
+    /// [`Shader::fragments`] compiled for AVX2 (`math::simd`).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+    fn fragments_avx2<const N: usize>(&self, f: &[Fragment<'_>; N], mask: u32) -> [Vec3; N] {
+        self.fragments_in::<N, true>(f, mask)
+    }
+
+    #[inline(always)]
+    fn fragments_in<const N: usize, const AVX2: bool>(&self, f: &[Fragment<'_>; N], mask: u32) -> [Vec3; N] {
         let p = f.each_ref().map(|f| f.vec3(0));
         let n = f.each_ref().map(|f| facing_normal(f.vec3(3), f.front));
         let v = p.map(|p| (self.u.eye - p).normalize_or_zero());
-        shade_lanes(
+        shade_lanes_in::<N, AVX2>(
             &self.u,
             &self.m,
             p,
@@ -157,10 +223,6 @@ impl Shader for Phong {
             v,
             core::array::from_fn(|l| mask & (1 << l) != 0),
         )
-    }
-
-    fn clear_color(&self) -> Vec3 {
-        self.u.background
     }
 }
 
@@ -171,11 +233,19 @@ mod tests {
     use glam::{Vec2, Vec4};
 
     /// The batched vertex stage and the batched Phong are the one-at-a-time code, bit for bit,
-    /// on random vertices (unnormalised and zero normals, points behind the lights).
+    /// on random vertices (unnormalised and zero normals, points behind the lights), in every
+    /// instruction set this machine has.
     #[test]
     fn batches_equal_one_at_a_time() {
+        for simd in crate::math::simd::Simd::available() {
+            batches_equal_one_at_a_time_in(simd.resolve().unwrap());
+        }
+    }
+
+    fn batches_equal_one_at_a_time_in(isa: crate::math::simd::Isa) {
         let scene = Scene::default();
-        let (u, m) = (Uniforms::new(&scene), BlinnPhong::from(&scene.material));
+        let (mut u, m) = (Uniforms::new(&scene), BlinnPhong::from(&scene.material));
+        u.isa = isa;
         let mut rng = crate::math::xorshift::XorShift32(0x51ed_270b);
         let mut r = move || rng.range(-1.0, 1.0);
         let gouraud = Gouraud { u: u.clone(), m };

@@ -90,9 +90,28 @@ impl<const LOOK: u8> FabricShader<LOOK> {
     /// [`Self::lit`] of [`Self::point`] for `L` fragments at once (`L` lanes: `N` is the
     /// normal's varying slot): the frame, the model
     /// ([`crate::fabric::lanes`]) and the lights in lanes, each lane equal to
-    /// [`Shader::fragment`] bit for bit.
+    /// [`Shader::fragment`] bit for bit, in the instruction set of [`Uniforms::isa`].
     #[inline]
     fn lit_lanes<const L: usize>(&self, f: &[Fragment<'_>; L], mask: u32) -> [Vec3; L] {
+        #[cfg(target_arch = "x86_64")]
+        if self.u.isa.avx2() {
+            // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
+            return unsafe { self.lit_lanes_avx2(f, mask) };
+        }
+        self.lit_lanes_in(f, mask)
+    }
+
+    /// [`Self::lit_lanes`] compiled for AVX2 (`math::simd`: x86-64-v3 without FMA).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+    fn lit_lanes_avx2<const L: usize>(&self, f: &[Fragment<'_>; L], mask: u32) -> [Vec3; L] {
+        self.lit_lanes_in(f, mask)
+    }
+
+    /// [`Self::lit_lanes`]'s body, inlined into each instruction set's copy with the whole
+    /// model (whose functions are `#[inline(always)]` for this).
+    #[inline(always)]
+    fn lit_lanes_in<const L: usize>(&self, f: &[Fragment<'_>; L], mask: u32) -> [Vec3; L] {
         let g = &self.model.grid;
         let u = each(|i| f[i].get(UV));
         let v = each(|i| f[i].get(UV + 1));
@@ -112,14 +131,13 @@ impl<const LOOK: u8> FabricShader<LOOK> {
         let b = geo
             .cross(t)
             .scale(each(|i| if f[i].get(T + 3) < 0.0 { -1.0 } else { 1.0 }));
-        let local = |d: V3<L>| V3::new(d.dot(t), d.dot(b), d.dot(n));
 
         let pos = V3::from_vecs(each(|i| f[i].vec3(P)));
-        let k2 = local((V3::splat(self.u.eye) - pos).normalize_or_zero());
+        let k2 = local((V3::splat(self.u.eye) - pos).normalize_or_zero(), [t, b, n]);
         let mut c = V3::splat(self.u.ambient) * pt.color.scale(pt.ao);
         for l in &self.u.lights {
             let (dir, e) = self.u.incident_lanes(l, pos);
-            let k1 = local(dir);
+            let k1 = local(dir, [t, b, n]);
             let lit = each(|i| k1.z[i] > 0.0);
             if !lit.contains(&true) {
                 continue;
@@ -129,6 +147,13 @@ impl<const LOOK: u8> FabricShader<LOOK> {
         }
         each(|i| if mask & (1 << i) == 0 { Vec3::ZERO } else { c.lane(i) })
     }
+}
+
+/// `Frame::local` in lanes: `d` in the frame `[t, b, n]`. A function, not a closure, because
+/// a closure inside [`FabricShader::lit_lanes_avx2`] would be compiled without its features.
+#[inline(always)]
+fn local<const L: usize>(d: V3<L>, [t, b, n]: [V3<L>; 3]) -> V3<L> {
+    V3::new(d.dot(t), d.dot(b), d.dot(n))
 }
 
 /// The `yarn` view's colours: warp amber, weft blue, gap black, each thread's shade varying
@@ -213,6 +238,7 @@ impl<const LOOK: u8> Shader for FabricShader<LOOK> {
 mod tests {
     use super::*;
     use crate::fabric::params::{FabricParams, PRESETS};
+    use crate::math::simd::Simd;
     use crate::raster::MAX_VARYINGS;
     use crate::raster::fragment::Quad;
     use crate::scene::Scene;
@@ -249,17 +275,27 @@ mod tests {
         check_lanes::<LOOK, 1>(params, name);
         check_lanes::<LOOK, 4>(params, name);
         check_lanes::<LOOK, 8>(params, name);
+        check_lanes::<LOOK, 16>(params, name);
         check_lanes::<LOOK, 32>(params, name);
     }
 
     /// Batches of `B` fragments, taken from consecutive random quads, through the lane path.
+    /// `B` lanes against the scalar model, in every instruction set this machine has.
     fn check_lanes<const LOOK: u8, const B: usize>(params: &FabricParams, name: &str) {
+        for simd in Simd::available() {
+            check_lanes_in::<LOOK, B>(params, &format!("{name} ({})", simd.name()), simd);
+        }
+    }
+
+    fn check_lanes_in<const LOOK: u8, const B: usize>(params: &FabricParams, name: &str, simd: Simd) {
         let scene = Scene {
             fabric: params.clone(),
             ..Scene::default()
         };
+        let mut u = Uniforms::new(&scene);
+        u.isa = simd.resolve().unwrap();
         let shader = FabricShader::<LOOK> {
-            u: Uniforms::new(&scene),
+            u,
             model: Model::new(params),
         };
         let mut rng = Rng(0x1234_5678);

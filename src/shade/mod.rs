@@ -7,6 +7,7 @@ pub mod debug;
 pub mod fabric;
 
 use crate::math::lanes::{V3, each};
+use crate::math::simd::Isa;
 use crate::mesh::Vertex;
 use crate::raster::ClipVertex;
 use crate::scene::{Light, Scene};
@@ -119,6 +120,9 @@ pub struct Uniforms {
     pub ambient: Vec3,
     pub background: Vec3,
     pub lights: Vec<LightU>,
+    /// The instruction set the shaders' lanes run in ([`crate::math::simd`]): this CPU's best
+    /// unless the caller picks one. It never changes the image.
+    pub isa: Isa,
 }
 
 impl Uniforms {
@@ -156,6 +160,7 @@ impl Uniforms {
             ambient: scene.ambient.into(),
             background: scene.background.into(),
             lights,
+            isa: Isa::detect(),
         }
     }
 
@@ -179,7 +184,7 @@ impl Uniforms {
     }
 
     /// [`Uniforms::incident`] at `N` points in lanes, each lane equal to it bit for bit.
-    #[inline]
+    #[inline(always)]
     pub fn incident_lanes<const N: usize>(&self, l: &LightU, p: V3<N>) -> (V3<N>, V3<N>) {
         if l.point {
             let d = V3::splat(l.v) - p;
