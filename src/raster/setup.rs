@@ -172,7 +172,7 @@ pub fn run_binned<S: Shader>(
             for t in chunk {
                 let v = [&clip[t[0] as usize], &clip[t[1] as usize], &clip[t[2] as usize]];
                 stats.triangles_in += 1;
-                clip_and_setup(&vol, v, cfg, out, &mut stats);
+                clip_and_setup::<S>(&vol, v, cfg, out, &mut stats);
             }
             if bin {
                 bins::bin_into(&out.tris, cfg, &mut out.bins);
@@ -192,13 +192,22 @@ pub fn clip_volume(cfg: &RasterConfig) -> ClipVolume {
     ClipVolume::new(gx, gy)
 }
 
-/// Clips one triangle and appends the set-up pieces, with their varyings, to `out`.
-pub fn clip_and_setup(vol: &ClipVolume, v: [&ClipVertex; 3], cfg: &RasterConfig, out: &mut Batch, stats: &mut Stats) {
+/// Clips one triangle and appends the set-up pieces, with shader `S`'s varyings, to `out`.
+/// Generic over the shader for the varying count only: copies of a known length compile to
+/// a few moves instead of three `memcpy` calls per triangle.
+pub fn clip_and_setup<S: Shader>(
+    vol: &ClipVolume,
+    v: [&ClipVertex; 3],
+    cfg: &RasterConfig,
+    out: &mut Batch,
+    stats: &mut Stats,
+) {
+    debug_assert_eq!(out.nvary, S::VARYINGS);
     let mut push = |piece: [&ClipVertex; 3], stats: &mut Stats| {
         if let Some((t, order)) = setup(piece, cfg) {
             out.tris.push(t);
             for i in order {
-                out.vary.extend_from_slice(&piece[i].vary[..out.nvary]);
+                out.vary.extend_from_slice(&piece[i].vary[..S::VARYINGS]);
             }
             stats.triangles_drawn += 1;
         }
@@ -209,7 +218,7 @@ pub fn clip_and_setup(vol: &ClipVolume, v: [&ClipVertex; 3], cfg: &RasterConfig,
         Clipped::Outside => {}
         Clipped::Cut => {
             stats.triangles_clipped += 1;
-            let poly = clip::clip_triangle(vol, v, codes[0] | codes[1] | codes[2], out.nvary);
+            let poly = clip::clip_triangle(vol, v, codes[0] | codes[1] | codes[2], S::VARYINGS);
             for i in 1..poly.len.saturating_sub(1) {
                 push([&poly.verts[0], &poly.verts[i], &poly.verts[i + 1]], stats);
             }
