@@ -93,8 +93,12 @@ pub fn render<S: Shader>(
         }
     };
     let canvas = &canvas;
+    // One task per tile (`with_max_len(1)`): rayon's default split hands each thread long runs
+    // of neighbouring tiles, and the frame ended with one thread alone on the cloth's dense
+    // rows. Drawing the heaviest tiles first instead (by binned triangles) measured slower.
     let shaded = (0..grid.tiles())
         .into_par_iter()
+        .with_max_len(1)
         .map(|t| {
             let rect = grid.rect(t);
             let mut buf = scratch.worker();
