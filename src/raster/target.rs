@@ -90,28 +90,35 @@ pub fn resolve_pixel<S: Shader>(shader: &S, c: Vec3) -> [u8; 3] {
     }
 }
 
-/// Resolves a row of pixels into `dst` (3 bytes each). Neighbouring pixels are often equal (the
-/// background, flat debug colours), so the last encoded value is remembered: a cache of a pure
-/// function keyed on the exact bits, so the bytes are those of [`resolve_pixel`].
+/// Resolves a row of pixels into `dst` (3 bytes each), each the bytes of [`resolve_pixel`].
 ///
 /// With `unwritten = Some((depth, clear))` a pixel whose depth is still [`DEPTH_CLEAR`] is the
 /// clear colour whatever its colour entry holds: with a LESS test every written pixel has a
 /// finite depth (z/w ≤ 1 after clipping), so the colour buffer need not be cleared. Such
-/// pixels get the clear colour's bytes, encoded once per row, and leave the cache to the
-/// surface.
+/// pixels get the clear colour's bytes, encoded once per row; the others are encoded one by
+/// one. Without a depth test (blending, the overdraw view) neighbouring pixels are often
+/// equal, so the last encoded value is remembered: a cache of a pure function keyed on the
+/// exact bits. On the lit surface it measured slower than encoding every pixel.
 #[inline]
 pub fn resolve_row<S: Shader>(shader: &S, src: &[Vec3], unwritten: Option<(&[f32], Vec3)>, dst: &mut [u8]) {
-    let background = unwritten.map(|(depth, clear)| (depth, resolve_pixel(shader, clear)));
+    let dst = dst.chunks_exact_mut(3);
+    if let Some((depth, clear)) = unwritten {
+        // The background comes in runs, the surface hardly ever repeats a colour (lit or
+        // interpolated), so written pixels are encoded without looking for one.
+        let background = resolve_pixel(shader, clear);
+        for ((out, &c), &d) in dst.zip(src).zip(depth) {
+            let px = if d == DEPTH_CLEAR {
+                background
+            } else {
+                resolve_pixel(shader, c)
+            };
+            out.copy_from_slice(&px);
+        }
+        return;
+    }
     let mut last_key = None;
     let mut last = [0u8; 3];
-    for (i, out) in dst.chunks_exact_mut(3).enumerate() {
-        if let Some((depth, bytes)) = background
-            && depth[i] == DEPTH_CLEAR
-        {
-            out.copy_from_slice(&bytes);
-            continue;
-        }
-        let c = src[i];
+    for (out, &c) in dst.zip(src) {
         let key = c.to_array().map(f32::to_bits);
         if last_key != Some(key) {
             last = resolve_pixel(shader, c);
