@@ -139,9 +139,20 @@ pub fn edges_at(tri: &Triangle, qx: i32, qy: i32) -> Lanes {
         .map(|edge| core::array::from_fn(|l| edge.at(qx + LANE_DX[l], qy + LANE_DY[l])))
 }
 
+/// A quad's edge values as floats, `e[i][l] as f32`: the only form in which interpolation
+/// reads them. Converting an integer rounds it to nearest whatever width holds it, so the
+/// walk may convert through `i32` where the values fit (`step`) and get these bits.
+pub type LaneFloats = [[f32; 4]; 3];
+
+/// [`LaneFloats`] of edge values, converted from `i64`.
+#[inline(always)]
+pub fn lane_floats(e: &Lanes) -> LaneFloats {
+    e.map(|edge| edge.map(|v| v as f32))
+}
+
 /// Screen-space barycentrics and depth of each lane (z/w is affine in screen space).
 #[inline(always)]
-pub fn lane_depths(tri: &Triangle, e: &Lanes) -> ([[f32; 3]; 4], [f32; 4]) {
+pub fn lane_depths(tri: &Triangle, e: &LaneFloats) -> ([[f32; 3]; 4], [f32; 4]) {
     let mut bary = [[0.0f32; 3]; 4];
     let mut z = [0.0f32; 4];
     for l in 0..4 {
@@ -150,14 +161,10 @@ pub fn lane_depths(tri: &Triangle, e: &Lanes) -> ([[f32; 3]; 4], [f32; 4]) {
     (bary, z)
 }
 
-/// The barycentrics and depth of one pixel from its three edge values.
+/// The barycentrics and depth of one pixel from its three edge values (as floats).
 #[inline(always)]
-pub fn bary_depth(tri: &Triangle, e: [i64; 3]) -> ([f32; 3], f32) {
-    let b = [
-        e[0] as f32 * tri.inv_area,
-        e[1] as f32 * tri.inv_area,
-        e[2] as f32 * tri.inv_area,
-    ];
+pub fn bary_depth(tri: &Triangle, e: [f32; 3]) -> ([f32; 3], f32) {
+    let b = [e[0] * tri.inv_area, e[1] * tri.inv_area, e[2] * tri.inv_area];
     (b, b[0] * tri.z[0] + b[1] * tri.z[1] + b[2] * tri.z[2])
 }
 
@@ -165,7 +172,7 @@ pub fn bary_depth(tri: &Triangle, e: [i64; 3]) -> ([f32; 3], f32) {
 /// that holds it, the same bits (the edge values are the same integers).
 #[inline(always)]
 pub fn pixel_depth(tri: &Triangle, x: i32, y: i32) -> ([f32; 3], f32) {
-    bary_depth(tri, tri.edges.map(|e| e.at(x, y)))
+    bary_depth(tri, tri.edges.map(|e| e.at(x, y) as f32))
 }
 
 /// Perspective-correct varyings (interpolate attr/w and 1/w, divide): every varying at the
@@ -255,15 +262,15 @@ pub fn lanes(mut mask: u32) -> impl Iterator<Item = usize> {
 }
 
 /// Depth-tests, interpolates, shades and writes the covered lanes (`mask`) of the quad whose
-/// top-left pixel is `(qx, qy)`; `e[i][l]` is edge `i` at lane `l`, and `vary` the
-/// triangle's varyings. Returns how many lanes were shaded.
+/// top-left pixel is `(qx, qy)`; `e[i][l]` is edge `i` at lane `l` ([`LaneFloats`]), and
+/// `vary` the triangle's varyings. Returns how many lanes were shaded.
 #[inline(always)]
 pub fn shade_quad<S: Shader>(
     shader: &S,
     tri: &Triangle,
     vary: &[f32],
     (qx, qy): (i32, i32),
-    e: &Lanes,
+    e: &LaneFloats,
     mut mask: u32,
     target: &mut Target<'_>,
 ) -> u64 {

@@ -34,6 +34,7 @@ pub fn draw<S: Shader>(
                     }
                 }
                 if mask != 0 {
+                    let e = fragment::lane_floats(&e);
                     stats.pixels_shaded +=
                         fragment::shade_quad(shader, tri, batch.vary_of(i), (qx, qy), &e, mask, &mut target);
                 }

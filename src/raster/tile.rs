@@ -11,7 +11,7 @@
 //! is the same for any thread count and any (even) tile size.
 
 use super::bin::{Grid, TileRect};
-use super::fragment::{self, Fragment, Lanes, Quad, Target};
+use super::fragment::{self, Fragment, LaneFloats, Quad, Target};
 use super::setup::{Batch, Triangle};
 use super::step::Stepper;
 use super::target::{Buffers, NO_TRIANGLE, resolve_row};
@@ -177,7 +177,7 @@ fn render_tile<S: Shader>(shader: &S, batches: &[Batch], t: usize, rect: TileRec
 /// What a tile does with each quad of a triangle that covers a pixel.
 trait Quads {
     /// The quad whose top-left pixel is `(qx, qy)`, its edge values and its coverage mask.
-    fn quad(&mut self, tri: &Triangle, qx: i32, qy: i32, e: &Lanes, mask: u32);
+    fn quad(&mut self, tri: &Triangle, qx: i32, qy: i32, e: &LaneFloats, mask: u32);
 }
 
 /// The forward path: every quad is depth-tested and shaded as it comes.
@@ -191,7 +191,7 @@ struct Forward<'a, 'b, S> {
 
 impl<S: Shader> Quads for Forward<'_, '_, S> {
     #[inline(always)]
-    fn quad(&mut self, tri: &Triangle, qx: i32, qy: i32, e: &Lanes, mask: u32) {
+    fn quad(&mut self, tri: &Triangle, qx: i32, qy: i32, e: &LaneFloats, mask: u32) {
         self.shaded += fragment::shade_quad(self.shader, tri, self.vary, (qx, qy), e, mask, self.target);
     }
 }
@@ -205,7 +205,7 @@ struct Visible<'a, 'b> {
 
 impl Quads for Visible<'_, '_> {
     #[inline(always)]
-    fn quad(&mut self, tri: &Triangle, qx: i32, qy: i32, e: &Lanes, mask: u32) {
+    fn quad(&mut self, tri: &Triangle, qx: i32, qy: i32, e: &LaneFloats, mask: u32) {
         let (_, z) = fragment::lane_depths(tri, e);
         let pass = fragment::depth_pass(self.target, qx, qy, &z, mask);
         for l in fragment::lanes(pass) {
@@ -337,7 +337,8 @@ fn walk(tri: &Triangle, rect: TileRect, sink: &mut impl Quads) {
     let y0 = tri.y0.max(rect.y0) & !1;
     let x1 = tri.x1.min(rect.x1 - 1);
     let y1 = tri.y1.min(rect.y1 - 1);
-    let step = Stepper::new(tri);
+    // The lanes the walk reaches: up to one past the last quad's left column and top row.
+    let step = Stepper::new(tri, [x0, y0, (x1 & !1) + 1, (y1 & !1) + 1]);
     let mut row = step.at(tri, x0, y0);
     let mut qy = y0;
     while qy <= y1 {
@@ -351,7 +352,7 @@ fn walk(tri: &Triangle, rect: TileRect, sink: &mut impl Quads) {
                 mask &= 0b0101;
             }
             if mask != 0 {
-                sink.quad(tri, qx, qy, &step.lanes(&e), mask);
+                sink.quad(tri, qx, qy, &step.floats(&e), mask);
             }
             e = step.right(&e);
             qx += 2;
