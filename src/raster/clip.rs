@@ -42,10 +42,10 @@ impl ClipVolume {
         }
     }
 
-    /// Bit `k` set: the point is outside plane `k`.
+    /// Bit `k` set: the point is outside plane `k` (six planes: the code fits a byte).
     #[inline]
     #[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(d >= 0)` is meant: NaN is outside
-    pub fn outcode(&self, p: Vec4) -> u32 {
+    pub fn outcode(&self, p: Vec4) -> u8 {
         let mut code = 0;
         for (k, pl) in self.planes.iter().enumerate() {
             // `!(d >= 0)` also classifies NaN as outside, so it can never reach setup.
@@ -76,7 +76,7 @@ pub enum Clipped {
 
 /// Classifies a triangle by the outcodes of its vertices.
 #[inline]
-pub fn classify(codes: [u32; 3]) -> Clipped {
+pub fn classify(codes: [u8; 3]) -> Clipped {
     if codes[0] | codes[1] | codes[2] == 0 {
         Clipped::Inside
     } else if codes[0] & codes[1] & codes[2] != 0 {
@@ -87,7 +87,7 @@ pub fn classify(codes: [u32; 3]) -> Clipped {
 }
 
 /// Clips a triangle against every plane it crosses. `nvary` varyings are interpolated.
-pub fn clip_triangle(vol: &ClipVolume, tri: [&ClipVertex; 3], crossed: u32, nvary: usize) -> Polygon {
+pub fn clip_triangle(vol: &ClipVolume, tri: [&ClipVertex; 3], crossed: u8, nvary: usize) -> Polygon {
     let mut a = Polygon {
         verts: [*tri[0]; MAX_POLY],
         len: 3,

@@ -108,8 +108,8 @@ pub struct Triangle {
 /// input). Chunks run in parallel and are concatenated in order, so the list is the same for
 /// any thread count.
 pub fn run<S: Shader>(clip: &[ClipVertex], triangles: &[[u32; 3]], cfg: &RasterConfig) -> (Batch, Stats) {
-    let mut batches = Vec::new();
-    let stats = run_binned::<S>(clip, triangles, cfg, &mut batches, false);
+    let (mut batches, mut codes) = (Vec::new(), Vec::new());
+    let stats = run_binned::<S>(clip, triangles, cfg, &mut batches, &mut codes, false);
     let mut all = Batch {
         nvary: S::VARYINGS,
         ..Batch::default()
@@ -151,15 +151,28 @@ impl Batch {
 /// Clips, sets up and (with `bin`) bins every triangle, one [`Batch`] per chunk of `CHUNK`
 /// input triangles, in parallel. The batches are kept from frame to frame, so that a steady
 /// stream of frames allocates nothing here, and nothing is concatenated: the tiles read the
-/// batches in order.
+/// batches in order. So is `codes`, each vertex's outcode: computed once per vertex rather
+/// than once per corner of each of its (about six) triangles.
 pub fn run_binned<S: Shader>(
     clip: &[ClipVertex],
     triangles: &[[u32; 3]],
     cfg: &RasterConfig,
     batches: &mut Vec<Batch>,
+    codes: &mut Vec<u8>,
     bin: bool,
 ) -> Stats {
     let vol = clip_volume(cfg);
+    codes.clear();
+    codes.resize(clip.len(), 0);
+    codes
+        .par_chunks_mut(4096)
+        .zip(clip.par_chunks(4096))
+        .for_each(|(codes, clip)| {
+            for (c, v) in codes.iter_mut().zip(clip) {
+                *c = vol.outcode(v.pos);
+            }
+        });
+    let codes = &codes[..];
     batches.resize_with(triangles.len().div_ceil(CHUNK), Batch::default);
     triangles
         .par_chunks(CHUNK)
@@ -170,9 +183,10 @@ pub fn run_binned<S: Shader>(
             out.nvary = S::VARYINGS;
             let mut stats = Stats::default();
             for t in chunk {
-                let v = [&clip[t[0] as usize], &clip[t[1] as usize], &clip[t[2] as usize]];
+                let t = t.map(|i| i as usize);
+                let v = [&clip[t[0]], &clip[t[1]], &clip[t[2]]];
                 stats.triangles_in += 1;
-                clip_and_setup::<S>(&vol, v, cfg, out, &mut stats);
+                clip_and_setup::<S>(&vol, v, t.map(|i| codes[i]), cfg, out, &mut stats);
             }
             if bin {
                 bins::bin_into(&out.tris, cfg, &mut out.bins);
@@ -192,12 +206,13 @@ pub fn clip_volume(cfg: &RasterConfig) -> ClipVolume {
     ClipVolume::new(gx, gy)
 }
 
-/// Clips one triangle and appends the set-up pieces, with shader `S`'s varyings, to `out`.
-/// Generic over the shader for the varying count only: copies of a known length compile to
-/// a few moves instead of three `memcpy` calls per triangle.
+/// Clips one triangle (whose vertices' outcodes are `codes`) and appends the set-up pieces,
+/// with shader `S`'s varyings, to `out`. Generic over the shader for the varying count only:
+/// copies of a known length compile to a few moves instead of three `memcpy` calls.
 pub fn clip_and_setup<S: Shader>(
     vol: &ClipVolume,
     v: [&ClipVertex; 3],
+    codes: [u8; 3],
     cfg: &RasterConfig,
     out: &mut Batch,
     stats: &mut Stats,
@@ -212,7 +227,6 @@ pub fn clip_and_setup<S: Shader>(
             stats.triangles_drawn += 1;
         }
     };
-    let codes = [vol.outcode(v[0].pos), vol.outcode(v[1].pos), vol.outcode(v[2].pos)];
     match clip::classify(codes) {
         Clipped::Inside => push(v, stats),
         Clipped::Outside => {}
