@@ -7,6 +7,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use woven::bench::Unshaded;
 use woven::fabric::model::Model;
+use woven::math::simd::Simd;
 use woven::mesh::Mesh;
 use woven::raster::fragment::Quad;
 use woven::raster::{self, ClipVertex, Fragment, MAX_VARYINGS, RasterConfig, Shader};
@@ -120,25 +121,44 @@ fn kernel<S: Shader<Vertex = woven::mesh::Vertex>>(c: &mut Criterion, name: &str
             black_box(acc)
         })
     });
+    // The deferred tiles' batches: 16 fragments of four quads per call.
+    c.bench_function(&format!("batch16k/{name}"), |b| {
+        b.iter(|| {
+            let mut acc = glam::Vec3::ZERO;
+            for q in quads.chunks_exact(4) {
+                let f: [Fragment<'_>; 16] = core::array::from_fn(|k| Fragment::new(&q[k / 4], k % 4, 0, 0, 0.5, true));
+                for c in shader.fragments(&f, 0xffff) {
+                    acc += c;
+                }
+            }
+            black_box(acc)
+        })
+    });
 }
 
+/// The kernels in each instruction set this machine has (`math::simd`): `…/baseline` and
+/// `…/avx2`.
 fn kernels(c: &mut Criterion) {
     let (s, mesh, _) = scene();
-    let u = Uniforms::new(&s);
-    let m = (&s.material).into();
-    let model = Model::new(&s.fabric);
-    kernel(c, "gouraud", &Gouraud { u: u.clone(), m }, &mesh);
-    kernel(c, "phong", &Phong { u: u.clone(), m }, &mesh);
-    kernel(
-        c,
-        "aniso",
-        &FabricShader::<ANISO> {
-            u: u.clone(),
-            model: model.clone(),
-        },
-        &mesh,
-    );
-    kernel(c, "fabric", &FabricShader::<FULL> { u, model }, &mesh);
+    for simd in Simd::available() {
+        let mut u = Uniforms::new(&s);
+        u.isa = simd.resolve().unwrap();
+        let set = simd.name();
+        let m = (&s.material).into();
+        let model = Model::new(&s.fabric);
+        kernel(c, &format!("gouraud/{set}"), &Gouraud { u: u.clone(), m }, &mesh);
+        kernel(c, &format!("phong/{set}"), &Phong { u: u.clone(), m }, &mesh);
+        kernel(
+            c,
+            &format!("aniso/{set}"),
+            &FabricShader::<ANISO> {
+                u: u.clone(),
+                model: model.clone(),
+            },
+            &mesh,
+        );
+        kernel(c, &format!("fabric/{set}"), &FabricShader::<FULL> { u, model }, &mesh);
+    }
 }
 
 fn front_end(c: &mut Criterion) {
