@@ -7,7 +7,7 @@
 
 use super::mdf::Lobe;
 use super::model::{FarField, Model};
-use crate::math::lanes::{V3, each, floor, select};
+use crate::math::lanes::{V3, each, floor, select, trunc_small};
 use crate::math::pow::pow_lanes_inline as pow_lanes;
 use core::f32::consts::PI;
 
@@ -75,7 +75,7 @@ fn low_bits<const N: usize>(x: [f32; N]) -> [u32; N] {
     if fits.contains(&false) {
         each(|i| x[i] as i64 as u32)
     } else {
-        each(|i| x[i] as i32 as u32)
+        each(|i| trunc_small(x[i]) as u32)
     }
 }
 

@@ -24,7 +24,8 @@ pub fn uniform(warp: bool, index: i64, seed: u32, extra: i64) -> f32 {
 #[inline(always)]
 pub fn uniform_bits(warp: bool, index: u32, seed: u32, extra: u32) -> f32 {
     let k = hash(index ^ hash(seed ^ ((warp as u32) << 31) ^ hash(extra).wrapping_mul(0x9e37_79b9)));
-    (k >> 8) as f32 * (1.0 / 16_777_216.0)
+    // Through i32, the same value (below 2^24): SIMD converts signed integers, not unsigned.
+    ((k >> 8) as i32) as f32 * (1.0 / 16_777_216.0)
 }
 
 /// The brightness factor of a thread at `along` (its position along itself, in cells):

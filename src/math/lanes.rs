@@ -31,14 +31,21 @@ pub fn select<const N: usize>(m: [bool; N], a: [f32; N], b: [f32; N]) -> [f32; N
 pub fn floor<const N: usize>(x: [f32; N]) -> [f32; N] {
     each(|i| {
         let x = x[i];
-        if x.abs() < 8_388_608.0 {
-            let t = x as i32 as f32;
-            let t = if t > x { t - 1.0 } else { t };
-            t.copysign(x)
-        } else {
-            x
-        }
+        let small = x.abs() < 8_388_608.0;
+        let t = trunc_small(if small { x } else { 0.0 }) as f32;
+        let t = if t > x { t - 1.0 } else { t };
+        if small { t.copysign(x) } else { x }
     })
+}
+
+/// `x as i32` for `|x| < 2^31`, which the caller guarantees (NaN excluded): the one
+/// instruction that truncates (`cvttps2dq`). `as` must also saturate and send NaN to 0, and
+/// the compiler then converts lane by lane.
+#[inline(always)]
+pub fn trunc_small(x: f32) -> i32 {
+    debug_assert!(x.abs() < 2_147_483_648.0, "{x}");
+    // SAFETY: finite and within i32's range, the caller's promise (checked in debug builds).
+    unsafe { x.to_int_unchecked::<i32>() }
 }
 
 /// Three lanes of `N` floats: `N` glam `Vec3`s in structure-of-arrays form.
@@ -169,6 +176,26 @@ mod tests {
                 got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
                 "floor({x:e})"
             );
+        }
+        // Sixteen lanes (the shaders' batch, compiled as SIMD), mixing every magnitude.
+        for _ in 0..20_000 {
+            let x: [f32; 16] = each(|i| {
+                let bits = rng.bits();
+                if i % 2 == 0 {
+                    f32::from_bits(bits)
+                } else {
+                    (bits % 2_000_000) as f32 / 64.0 - 15_625.0
+                }
+            });
+            let got = floor(x);
+            for i in 0..16 {
+                let want = x[i].floor();
+                assert!(
+                    got[i].to_bits() == want.to_bits() || (got[i].is_nan() && want.is_nan()),
+                    "floor({:e})",
+                    x[i]
+                );
+            }
         }
         for x in [
             -0.0f32,
