@@ -9,9 +9,6 @@ use glam::Vec3;
 /// not to 1) lets a surface exactly on the far plane pass the LESS test.
 pub const DEPTH_CLEAR: f32 = f32::INFINITY;
 
-/// The triangle id of a pixel no triangle covers (see [`Buffers::ids`]).
-pub const NO_TRIANGLE: u32 = u32::MAX;
-
 /// Colour and depth of a window of the frame (a tile, or the whole frame for the oracle), row
 /// major with [`Buffers::stride`]. Both sides are padded to even, so that every 2×2 quad at
 /// even coordinates inside the window has its four pixels in the buffers, however an odd frame
@@ -21,7 +18,9 @@ pub const NO_TRIANGLE: u32 = u32::MAX;
 pub struct Buffers {
     pub color: Vec<Vec3>,
     pub depth: Vec<f32>,
-    /// The visible triangle of each pixel (deferred tiles only; see `tile`).
+    /// The visible triangle of each pixel (deferred tiles only; see `tile`). Never cleared:
+    /// it is written with the depth, so it holds an id exactly where the depth is no longer
+    /// [`DEPTH_CLEAR`].
     pub ids: Vec<u32>,
     /// Pixels from one row to the next: the window's width, rounded up to even.
     pub stride: usize,
@@ -43,7 +42,7 @@ impl Buffers {
     /// Clears the buffers for a new `width` × `height` window, growing them if needed; the
     /// tiled path keeps one `Buffers` per worker and reuses it for every tile it draws. With
     /// `color` false the colours are left as they are (the caller resolves unwritten pixels
-    /// from the depth, see [`resolve_row`]); with `ids` the triangle ids are cleared too.
+    /// from the depth, see [`resolve_row`]); with `ids` there are ids to hold too.
     pub fn reset(&mut self, width: usize, height: usize, clear: Vec3, color: bool, ids: bool) {
         self.stride = width.next_multiple_of(2);
         let pixels = self.stride * height.next_multiple_of(2);
@@ -55,9 +54,8 @@ impl Buffers {
             self.color[..pixels].fill(clear);
         }
         self.depth[..pixels].fill(DEPTH_CLEAR);
-        if ids {
-            self.ids.clear();
-            self.ids.resize(pixels, NO_TRIANGLE);
+        if ids && self.ids.len() < pixels {
+            self.ids.resize(pixels, 0);
         }
     }
 

@@ -14,7 +14,7 @@ use super::bin::{Grid, TileRect};
 use super::fragment::{self, Fragment, LaneFloats, Quad, Target};
 use super::setup::{Batch, Triangle};
 use super::step::Stepper;
-use super::target::{Buffers, NO_TRIANGLE, resolve_row};
+use super::target::{Buffers, DEPTH_CLEAR, resolve_row};
 use super::{Blend, MAX_VARYINGS, RasterConfig, Shader};
 use rayon::prelude::*;
 use std::sync::Mutex;
@@ -280,10 +280,11 @@ fn shade_visible<S: Shader>(
     for y in rect.y0..rect.y1 {
         for x in rect.x0..rect.x1 {
             let px = target.index(x, y);
-            let id = ids[px];
-            if id == NO_TRIANGLE {
+            // No triangle reached this pixel (its id was never written).
+            if target.depth[px] == DEPTH_CLEAR {
                 continue;
             }
+            let id = ids[px];
             let (b, i) = (
                 &batches[(id >> TRI_BITS) as usize],
                 (id & ((1 << TRI_BITS) - 1)) as usize,
