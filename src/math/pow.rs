@@ -146,10 +146,11 @@ pub fn pow_lanes_inline<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
     // fraction `|z| − trunc(|z|)` is at least ½: the same integer on every lane where it is
     // used (|z| < 150 there).
     let az: [f32; N] = each(|i| f32::from_bits(iz[i] as u32));
+    // Wrapping: a lane of huge |z| saturates and is never used, and must not trap either.
     let whole: [i32; N] = each(|i| az[i] as i32);
-    let n_z: [i32; N] = each(|i| whole[i] + (az[i] - whole[i] as f32 >= 0.5) as i32);
+    let n_z: [i32; N] = each(|i| whole[i].wrapping_add((az[i] - whole[i] as f32 >= 0.5) as i32));
     let m: [i32; N] = each(|i| {
-        let m = if jz[i] < 0 { -n_z[i] } else { n_z[i] };
+        let m = if jz[i] < 0 { n_z[i].wrapping_neg() } else { n_z[i] };
         if big[i] { m } else { 0 }
     });
     let p_h: [f32; N] = each(|i| if big[i] { p_h[i] - m[i] as f32 } else { p_h[i] });
