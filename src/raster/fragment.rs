@@ -191,6 +191,14 @@ pub fn interpolate<S: Shader>(tri: &Triangle, vary: &[f32], bary: &[[f32; 3]; 4]
 /// shader reads them), so that the deferred path neither clears nor copies 256-byte quads.
 #[inline(always)]
 pub fn interpolate_into<S: Shader>(tri: &Triangle, vary: &[f32], bary: &[[f32; 3]; 4], shaded: u32, quad: &mut Quad) {
+    if S::DERIVATIVES.is_empty() {
+        // No helper lanes needed: every lane gets every varying, with no branch on the
+        // (unpredictable) mask; a lane's values do not depend on which lanes are computed.
+        for l in 0..4 {
+            interpolate_lane::<S>(tri, vary, &bary[l], 0..S::VARYINGS, &mut quad.vary[l]);
+        }
+        return;
+    }
     for l in 0..4 {
         let slots = if shaded & (1 << l) != 0 {
             0..S::VARYINGS
