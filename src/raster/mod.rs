@@ -219,8 +219,8 @@ pub struct StageTimes {
 #[derive(Default)]
 pub struct Pipeline {
     clip: Vec<ClipVertex>,
-    /// Each clip-space vertex's outcode (`setup::run_binned`).
-    codes: Vec<u8>,
+    /// Each clip-space vertex's outcode and snap (`setup::Vertices`).
+    verts: setup::Vertices,
     batches: Vec<setup::Batch>,
     scratch: tile::Scratch,
     /// An image handed back by [`Pipeline::recycle`], drawn into by the next frame.
@@ -247,7 +247,7 @@ impl Pipeline {
         let t0 = std::time::Instant::now();
         vertex::run_into(shader, vertices, &mut self.clip);
         let t1 = std::time::Instant::now();
-        let mut stats = setup::run_binned::<S>(&self.clip, triangles, cfg, &mut self.batches, &mut self.codes, true);
+        let mut stats = setup::run_binned::<S>(&self.clip, triangles, cfg, &mut self.batches, &mut self.verts, true);
         let t2 = std::time::Instant::now();
         let (img, shaded) = tile::render(shader, &self.batches, cfg, &mut self.scratch, self.spare.take());
         let t3 = std::time::Instant::now();

@@ -108,8 +108,8 @@ pub struct Triangle {
 /// input). Chunks run in parallel and are concatenated in order, so the list is the same for
 /// any thread count.
 pub fn run<S: Shader>(clip: &[ClipVertex], triangles: &[[u32; 3]], cfg: &RasterConfig) -> (Batch, Stats) {
-    let (mut batches, mut codes) = (Vec::new(), Vec::new());
-    let stats = run_binned::<S>(clip, triangles, cfg, &mut batches, &mut codes, false);
+    let (mut batches, mut verts) = (Vec::new(), Vertices::default());
+    let stats = run_binned::<S>(clip, triangles, cfg, &mut batches, &mut verts, false);
     let mut all = Batch {
         nvary: S::VARYINGS,
         ..Batch::default()
@@ -148,31 +148,45 @@ impl Batch {
     }
 }
 
+/// Each clip-space vertex's outcode and its snapped position: computed once per vertex rather
+/// than once per corner of each of its (about six) triangles, and kept from frame to frame.
+/// A vertex outside the clip volume is snapped too, harmlessly (`as` saturates), and never
+/// used: only triangles with all three vertices inside take their snaps from here.
+#[derive(Default)]
+pub struct Vertices {
+    codes: Vec<u8>,
+    snapped: Vec<Snapped>,
+}
+
 /// Clips, sets up and (with `bin`) bins every triangle, one [`Batch`] per chunk of `CHUNK`
 /// input triangles, in parallel. The batches are kept from frame to frame, so that a steady
 /// stream of frames allocates nothing here, and nothing is concatenated: the tiles read the
-/// batches in order. So is `codes`, each vertex's outcode: computed once per vertex rather
-/// than once per corner of each of its (about six) triangles.
+/// batches in order. So is `verts` ([`Vertices`]).
 pub fn run_binned<S: Shader>(
     clip: &[ClipVertex],
     triangles: &[[u32; 3]],
     cfg: &RasterConfig,
     batches: &mut Vec<Batch>,
-    codes: &mut Vec<u8>,
+    verts: &mut Vertices,
     bin: bool,
 ) -> Stats {
     let vol = clip_volume(cfg);
-    codes.clear();
-    codes.resize(clip.len(), 0);
-    codes
+    verts.codes.clear();
+    verts.codes.resize(clip.len(), 0);
+    verts.snapped.clear();
+    verts.snapped.resize(clip.len(), Snapped::default());
+    verts
+        .codes
         .par_chunks_mut(4096)
+        .zip(verts.snapped.par_chunks_mut(4096))
         .zip(clip.par_chunks(4096))
-        .for_each(|(codes, clip)| {
-            for (c, v) in codes.iter_mut().zip(clip) {
+        .for_each(|((codes, snapped), clip)| {
+            for ((c, s), v) in codes.iter_mut().zip(snapped).zip(clip) {
                 *c = vol.outcode(v.pos);
+                *s = snap(v, cfg);
             }
         });
-    let codes = &codes[..];
+    let (codes, snapped) = (&verts.codes[..], &verts.snapped[..]);
     batches.resize_with(triangles.len().div_ceil(CHUNK), Batch::default);
     triangles
         .par_chunks(CHUNK)
@@ -186,7 +200,11 @@ pub fn run_binned<S: Shader>(
                 let t = t.map(|i| i as usize);
                 let v = [&clip[t[0]], &clip[t[1]], &clip[t[2]]];
                 stats.triangles_in += 1;
-                clip_and_setup::<S>(&vol, v, t.map(|i| codes[i]), cfg, out, &mut stats);
+                let pre = Corners {
+                    codes: t.map(|i| codes[i]),
+                    snapped: t.map(|i| snapped[i]),
+                };
+                clip_and_setup::<S>(&vol, v, &pre, cfg, out, &mut stats);
             }
             if bin {
                 bins::bin_into(&out.tris, cfg, &mut out.bins);
@@ -206,20 +224,27 @@ pub fn clip_volume(cfg: &RasterConfig) -> ClipVolume {
     ClipVolume::new(gx, gy)
 }
 
-/// Clips one triangle (whose vertices' outcodes are `codes`) and appends the set-up pieces,
-/// with shader `S`'s varyings, to `out`. Generic over the shader for the varying count only:
-/// copies of a known length compile to a few moves instead of three `memcpy` calls.
+/// What [`run_binned`] knows of a triangle's three vertices before clipping it.
+pub struct Corners {
+    pub codes: [u8; 3],
+    pub snapped: [Snapped; 3],
+}
+
+/// Clips one triangle (whose vertices' outcodes and snaps are `pre`) and appends the set-up
+/// pieces, with shader `S`'s varyings, to `out`. Generic over the shader for the varying count
+/// only: copies of a known length compile to a few moves instead of three `memcpy` calls.
 pub fn clip_and_setup<S: Shader>(
     vol: &ClipVolume,
     v: [&ClipVertex; 3],
-    codes: [u8; 3],
+    pre: &Corners,
     cfg: &RasterConfig,
     out: &mut Batch,
     stats: &mut Stats,
 ) {
     debug_assert_eq!(out.nvary, S::VARYINGS);
-    let mut push = |piece: [&ClipVertex; 3], stats: &mut Stats| {
-        if let Some((t, order)) = setup(piece, cfg) {
+    let codes = pre.codes;
+    let mut push = |piece: [&ClipVertex; 3], snapped: [Snapped; 3], stats: &mut Stats| {
+        if let Some((t, order)) = setup(snapped, cfg) {
             out.tris.push(t);
             for i in order {
                 out.vary.extend_from_slice(&piece[i].vary[..S::VARYINGS]);
@@ -228,13 +253,14 @@ pub fn clip_and_setup<S: Shader>(
         }
     };
     match clip::classify(codes) {
-        Clipped::Inside => push(v, stats),
+        Clipped::Inside => push(v, pre.snapped, stats),
         Clipped::Outside => {}
         Clipped::Cut => {
             stats.triangles_clipped += 1;
             let poly = clip::clip_triangle(vol, v, codes[0] | codes[1] | codes[2], S::VARYINGS);
             for i in 1..poly.len.saturating_sub(1) {
-                push([&poly.verts[0], &poly.verts[i], &poly.verts[i + 1]], stats);
+                let piece = [&poly.verts[0], &poly.verts[i], &poly.verts[i + 1]];
+                push(piece, piece.map(|v| snap(v, cfg)), stats);
             }
         }
     }
@@ -253,27 +279,33 @@ fn round_to_i64(x: f32) -> i64 {
     i + (frac >= 0.5) as i64 - (frac <= -0.5) as i64
 }
 
-/// Snaps a clip-space vertex: (fixed-point x, y), z/w, 1/w.
+/// A clip-space vertex on the screen: its position snapped to 1/256 pixel, `z/w` and `1/w`.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Snapped {
+    p: [i64; 2],
+    z: f32,
+    inv_w: f32,
+}
+
+/// Snaps a clip-space vertex.
 #[inline]
-fn snap(v: &ClipVertex, half_w: f32, half_h: f32) -> ([i64; 2], f32, f32) {
+fn snap(v: &ClipVertex, cfg: &RasterConfig) -> Snapped {
+    let (half_w, half_h) = (cfg.width as f32 * 0.5, cfg.height as f32 * 0.5);
     let inv_w = 1.0 / v.pos.w;
     let sx = v.pos.x * inv_w * half_w + half_w;
     let sy = half_h - v.pos.y * inv_w * half_h;
-    let p = [round_to_i64(sx * SUB), round_to_i64(sy * SUB)];
-    (p, v.pos.z * inv_w, inv_w)
+    Snapped {
+        p: [round_to_i64(sx * SUB), round_to_i64(sy * SUB)],
+        z: v.pos.z * inv_w,
+        inv_w,
+    }
 }
 
-/// Sets up one triangle that lies inside the clip volume, and gives the order of its vertices
-/// in it (the order of its varyings). `None` if it has zero area, is culled, or covers no pixel
-/// centre of the viewport.
-pub fn setup(v: [&ClipVertex; 3], cfg: &RasterConfig) -> Option<(Triangle, [usize; 3])> {
-    let (half_w, half_h) = (cfg.width as f32 * 0.5, cfg.height as f32 * 0.5);
-    let s = [
-        snap(v[0], half_w, half_h),
-        snap(v[1], half_w, half_h),
-        snap(v[2], half_w, half_h),
-    ];
-    let (p0, p1, p2) = (s[0].0, s[1].0, s[2].0);
+/// Sets up one triangle that lies inside the clip volume, from its snapped vertices, and gives
+/// the order of its vertices in it (the order of its varyings). `None` if it has zero area, is
+/// culled, or covers no pixel centre of the viewport.
+pub fn setup(s: [Snapped; 3], cfg: &RasterConfig) -> Option<(Triangle, [usize; 3])> {
+    let (p0, p1, p2) = (s[0].p, s[1].p, s[2].p);
     let area = (p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]);
     if area == 0 {
         return None;
@@ -287,7 +319,7 @@ pub fn setup(v: [&ClipVertex; 3], cfg: &RasterConfig) -> Option<(Triangle, [usiz
     }
     // Order the vertices so that the area is positive.
     let order = if area > 0 { [0, 1, 2] } else { [0, 2, 1] };
-    let p = order.map(|i| s[i].0);
+    let p = order.map(|i| s[i].p);
     let lo_x = p[0][0].min(p[1][0]).min(p[2][0]);
     let hi_x = p[0][0].max(p[1][0]).max(p[2][0]);
     let lo_y = p[0][1].min(p[1][1]).min(p[2][1]);
@@ -310,8 +342,8 @@ pub fn setup(v: [&ClipVertex; 3], cfg: &RasterConfig) -> Option<(Triangle, [usiz
         y0: y0 as i32,
         x1: x1 as i32,
         y1: y1 as i32,
-        z: order.map(|i| s[i].1),
-        inv_w: order.map(|i| s[i].2),
+        z: order.map(|i| s[i].z),
+        inv_w: order.map(|i| s[i].inv_w),
         inv_area: 1.0 / area.abs() as f32,
         front,
     };
