@@ -50,21 +50,19 @@ pub fn shade_lanes<const N: usize>(
     v: [Vec3; N],
     active: [bool; N],
 ) -> [Vec3; N] {
-    shade_lanes_in::<N, false>(u, m, p, n, v, active)
+    let [p, n, v] = [p, n, v].map(V3::from_vecs);
+    shade_lanes_in::<N, false>(u, m, [p, n, v], active)
 }
 
-/// [`shade_lanes`]'s body. `AVX2` is true in the copies compiled for AVX2 (`math::simd`) only,
-/// which call `pow`'s AVX2 copy.
+/// [`shade_lanes`]'s body, on the points, normals and view directions in lanes. `AVX2` is true
+/// in the copies compiled for AVX2 (`math::simd`) only, which call `pow`'s AVX2 copy.
 #[inline(always)]
 fn shade_lanes_in<const N: usize, const AVX2: bool>(
     u: &Uniforms,
     m: &BlinnPhong,
-    p: [Vec3; N],
-    n: [Vec3; N],
-    v: [Vec3; N],
+    [pv, nv, vv]: [V3<N>; 3],
     active: [bool; N],
 ) -> [Vec3; N] {
-    let (pv, nv, vv) = (V3::from_vecs(p), V3::from_vecs(n), V3::from_vecs(v));
     let mut c = V3::splat(u.ambient * m.albedo);
     for l in &u.lights {
         let (ldir, e) = u.incident_lanes(l, pv);
@@ -146,10 +144,13 @@ impl Gouraud {
     #[inline(always)]
     fn vertices_in<const AVX2: bool>(&self, v: &[Vertex; BATCH]) -> [ClipVertex; BATCH] {
         let side = |i: usize| &v[i % BATCH];
-        let p: [Vec3; 2 * BATCH] = core::array::from_fn(|i| side(i).position);
-        let n: [Vec3; 2 * BATCH] = core::array::from_fn(|i| if i < BATCH { side(i).normal } else { -side(i).normal });
-        let view = p.map(|p| (self.u.eye - p).normalize_or_zero());
-        let c = shade_lanes_in::<{ 2 * BATCH }, AVX2>(&self.u, &self.m, p, n, view, [true; 2 * BATCH]);
+        let p = V3::from_vecs(core::array::from_fn(|i| side(i).position));
+        let n = V3::from_vecs(core::array::from_fn(|i| {
+            if i < BATCH { side(i).normal } else { -side(i).normal }
+        }));
+        // `shade`'s view vector, in lanes: `V3` is glam's arithmetic, operation for operation.
+        let view = (V3::splat(self.u.eye) - p).normalize_or_zero();
+        let c = shade_lanes_in::<{ 2 * BATCH }, AVX2>(&self.u, &self.m, [p, n, view], [true; 2 * BATCH]);
         core::array::from_fn(|i| {
             let mut out = self.u.clip(&v[i]);
             out.vary[..3].copy_from_slice(&c[i].to_array());
@@ -212,15 +213,16 @@ impl Phong {
 
     #[inline(always)]
     fn fragments_in<const N: usize, const AVX2: bool>(&self, f: &[Fragment<'_>; N], mask: u32) -> [Vec3; N] {
-        let p = f.each_ref().map(|f| f.vec3(0));
-        let n = f.each_ref().map(|f| facing_normal(f.vec3(3), f.front));
-        let v = p.map(|p| (self.u.eye - p).normalize_or_zero());
+        // `Shader::fragment`'s inputs in lanes: `V3` is glam's arithmetic, operation for
+        // operation, and a normalised normal is finite, so negating it is scaling by −1.
+        let p = V3::from_vecs(f.each_ref().map(|f| f.vec3(0)));
+        let n = V3::from_vecs(f.each_ref().map(|f| f.vec3(3))).normalize_or_zero();
+        let n = V3::select(f.each_ref().map(|f| !f.front), n.scale([-1.0; N]), n);
+        let v = (V3::splat(self.u.eye) - p).normalize_or_zero();
         shade_lanes_in::<N, AVX2>(
             &self.u,
             &self.m,
-            p,
-            n,
-            v,
+            [p, n, v],
             core::array::from_fn(|l| mask & (1 << l) != 0),
         )
     }
@@ -229,6 +231,8 @@ impl Phong {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::raster::MAX_VARYINGS;
+    use crate::raster::fragment::Quad;
     use crate::scene::Scene;
     use glam::{Vec2, Vec4};
 
@@ -271,6 +275,32 @@ mod tests {
             for i in 0..BATCH {
                 let one = shade(&u, &m, p[i], n[i], view[i]);
                 assert_eq!(lanes[i].to_array().map(f32::to_bits), one.to_array().map(f32::to_bits));
+            }
+            // Phong's batch of 16 fragments (the deferred tiles' call) against one at a time,
+            // both faces, some lanes masked off.
+            let phong = Phong { u: u.clone(), m };
+            let quads: [Quad; 4] = core::array::from_fn(|q| {
+                let mut quad = Quad {
+                    vary: [[0.0; MAX_VARYINGS]; 4],
+                };
+                for (l, lane) in quad.vary.iter_mut().enumerate() {
+                    let vertex = &v[(2 * q + l) % BATCH];
+                    lane[..3].copy_from_slice(&vertex.position.to_array());
+                    lane[3..6].copy_from_slice(&vertex.normal.to_array());
+                }
+                quad
+            });
+            let frags: [Fragment<'_>; 16] =
+                core::array::from_fn(|i| Fragment::new(&quads[i / 4], i % 4, 0, 0, 0.5, (i + k) % 3 != 0));
+            let mask = if k % 4 == 0 { 0x5a5a } else { 0xffff };
+            let batch = phong.fragments(&frags, mask);
+            for i in (0..16).filter(|i| mask & (1 << i) != 0) {
+                let one = phong.fragment(&frags[i]);
+                assert_eq!(
+                    batch[i].to_array().map(f32::to_bits),
+                    one.to_array().map(f32::to_bits),
+                    "phong {k}, {i}"
+                );
             }
         }
     }
