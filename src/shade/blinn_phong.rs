@@ -128,6 +128,13 @@ impl Shader for Gouraud {
         if f.front { f.vec3(0) } else { f.vec3(3) }
     }
 
+    /// Every lane, masked or not (the rasterizer ignores the others): picking a colour costs
+    /// less than the default's branch on each lane's bit of the mask.
+    #[inline]
+    fn fragments<const N: usize>(&self, f: &[Fragment<'_>; N], _mask: u32) -> [Vec3; N] {
+        core::array::from_fn(|l| self.fragment(&f[l]))
+    }
+
     fn clear_color(&self) -> Vec3 {
         self.u.background
     }
