@@ -305,8 +305,7 @@ fn snap(v: &ClipVertex, cfg: &RasterConfig) -> Snapped {
 /// the order of its vertices in it (the order of its varyings). `None` if it has zero area, is
 /// culled, or covers no pixel centre of the viewport.
 pub fn setup(s: [Snapped; 3], cfg: &RasterConfig) -> Option<(Triangle, [usize; 3])> {
-    let (p0, p1, p2) = (s[0].p, s[1].p, s[2].p);
-    let area = (p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]);
+    let area = doubled_area(s.map(|s| s.p));
     if area == 0 {
         return None;
     }
@@ -334,10 +333,10 @@ pub fn setup(s: [Snapped; 3], cfg: &RasterConfig) -> Option<(Triangle, [usize; 3
     if x0 > x1 || y0 > y1 {
         return None;
     }
-    let edges = [Edge::new(p[1], p[2]), Edge::new(p[2], p[0]), Edge::new(p[0], p[1])];
+    let (edges, bias) = edges_of(p);
     let tri = Triangle {
-        edges: edges.map(|e| e.0),
-        bias: edges.map(|e| e.1),
+        edges,
+        bias,
         x0: x0 as i32,
         y0: y0 as i32,
         x1: x1 as i32,
@@ -350,17 +349,31 @@ pub fn setup(s: [Snapped; 3], cfg: &RasterConfig) -> Option<(Triangle, [usize; 3
     Some((tri, order))
 }
 
+/// Twice the signed area of the snapped triangle `p` (positive for y-down counter-clockwise).
+#[inline(always)]
+fn doubled_area([p0, p1, p2]: [[i64; 2]; 3]) -> i64 {
+    (p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0])
+}
+
+/// The edge functions of a positively ordered triangle, edge `i` opposite vertex `i`, and
+/// their fill-rule biases.
+#[inline(always)]
+fn edges_of(p: [[i64; 2]; 3]) -> ([Edge; 3], [i8; 3]) {
+    let edges = [Edge::new(p[1], p[2]), Edge::new(p[2], p[0]), Edge::new(p[0], p[1])];
+    (edges.map(|e| e.0), edges.map(|e| e.1))
+}
+
 #[cfg(test)]
 impl Triangle {
     /// A triangle on snapped 1/256-px points, put in positive order as [`setup`] does, with no
     /// viewport: for tests of what the walk computes from its edges.
     pub(crate) fn for_test(p: [[i64; 2]; 3]) -> Triangle {
-        let area = (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]);
+        let area = doubled_area(p);
         let p = if area >= 0 { p } else { [p[0], p[2], p[1]] };
-        let edges = [Edge::new(p[1], p[2]), Edge::new(p[2], p[0]), Edge::new(p[0], p[1])];
+        let (edges, bias) = edges_of(p);
         Triangle {
-            edges: edges.map(|e| e.0),
-            bias: edges.map(|e| e.1),
+            edges,
+            bias,
             x0: i32::MIN,
             y0: i32::MIN,
             x1: i32::MAX,

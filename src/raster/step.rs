@@ -29,8 +29,9 @@ mod imp {
         _mm_movemask_pd, _mm_or_si128, _mm_set_epi32, _mm_set_epi64x, _mm_set1_epi32, _mm_set1_epi64x, _mm_storeu_ps,
     };
 
-    // SAFETY (every `unsafe` block below): the intrinsics are SSE2 register arithmetic with no
-    // memory access, and this module is compiled only where SSE2 is enabled for the whole build.
+    // SAFETY (every `unsafe` block below): the intrinsics are SSE2 register arithmetic (the one
+    // memory access is `floats`' store into its own four-float array), and this module is
+    // compiled only where SSE2 is enabled for the whole build.
 
     /// Each edge's value at a quad's top-left pixel, in both halves of a register.
     #[derive(Clone, Copy)]
