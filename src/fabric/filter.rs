@@ -23,7 +23,9 @@ pub fn cells_per_pixel(du_dx: f32, dv_dx: f32, du_dy: f32, dv_dy: f32, ends: f32
     let ax = (du_dx * ends) * (du_dx * ends) + (dv_dx * picks) * (dv_dx * picks);
     let ay = (du_dy * ends) * (du_dy * ends) + (dv_dy * picks) * (dv_dy * picks);
     let r = ax.max(ay).sqrt();
-    if r.is_finite() { r } else { 0.0 }
+    // The bit test, not `f32::is_finite`: the same answer, and it stays in vector registers
+    // where the lane model inlines this (`math::lanes::is_finite`).
+    if crate::math::lanes::is_finite(r) { r } else { 0.0 }
 }
 
 /// How much of each term survives at a footprint.

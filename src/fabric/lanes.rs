@@ -7,7 +7,7 @@
 
 use super::mdf::Lobe;
 use super::model::{FarField, Model};
-use crate::math::lanes::{V3, each, floor, select, trunc_small};
+use crate::math::lanes::{V3, each, floor, is_finite, select, trunc_small};
 use crate::math::pow::pow_lanes_inline as pow_lanes;
 use core::f32::consts::PI;
 
@@ -93,7 +93,7 @@ impl Model {
         let end: [i64; N] = each(|i| fi[i] as i64);
         let pick: [i64; N] = each(|i| fj[i] as i64);
         let warp_top: [bool; N] = each(|i| self.pattern.warp_up(end[i], pick[i]));
-        let finite: [bool; N] = each(|i| big_u[i].is_finite() && big_v[i].is_finite());
+        let finite: [bool; N] = each(|i| is_finite(big_u[i]) & is_finite(big_v[i]));
         let on_warp: [bool; N] = each(|i| sigma_u[i].abs() <= 1.0);
         let on_weft: [bool; N] = each(|i| sigma_v[i].abs() <= 1.0);
         let warp: [bool; N] = each(|i| finite[i] && on_warp[i] && (warp_top[i] || !on_weft[i]));

@@ -48,6 +48,23 @@ pub fn trunc_small(x: f32) -> i32 {
     unsafe { x.to_int_unchecked::<i32>() }
 }
 
+/// `x.is_finite()`, from its bits. LLVM turns float class tests (`is_finite`, or `x > 0.0 &&
+/// x < ∞`) into an `is.fpclass` that it then evaluates one lane at a time on integer registers;
+/// a signed compare of the bits stays in vector registers (SSE2 `pcmpgtd`).
+#[inline(always)]
+pub fn is_finite(x: f32) -> bool {
+    ((x.to_bits() & 0x7fff_ffff) as i32) < 0x7f80_0000
+}
+
+/// `x.is_finite() && x > 0.0`, from its bits as [`is_finite`]: the positive finite floats
+/// are exactly the bit patterns `1 ..= 0x7f7f_ffff` (negative ones have the sign bit, ∞ and
+/// NaN have every exponent bit).
+#[inline(always)]
+pub fn is_positive_finite(x: f32) -> bool {
+    let b = x.to_bits() as i32;
+    (b > 0) & (b < 0x7f80_0000)
+}
+
 /// Three lanes of `N` floats: `N` glam `Vec3`s in structure-of-arrays form.
 #[derive(Clone, Copy, Debug)]
 pub struct V3<const N: usize> {
@@ -112,7 +129,7 @@ impl<const N: usize> V3<N> {
         let dot = self.dot(self);
         let len: [f32; N] = each(|i| dot[i].sqrt());
         let rcp: [f32; N] = each(|i| 1.0 / len[i]);
-        let ok = each(|i| rcp[i].is_finite() && rcp[i] > 0.0);
+        let ok = each(|i| is_positive_finite(rcp[i]));
         let zero = [0.0; N];
         let s = self.scale(rcp);
         V3::new(select(ok, s.x, zero), select(ok, s.y, zero), select(ok, s.z, zero))
@@ -214,6 +231,33 @@ mod tests {
     }
 
     #[test]
+    fn bit_class_tests_are_std_ones() {
+        let mut rng = crate::math::xorshift::XorShift32(0x2545_f491);
+        let specials = [
+            0.0f32,
+            -0.0,
+            f32::MIN_POSITIVE,
+            1e-45,
+            -1e-45,
+            f32::MAX,
+            f32::MIN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+            -f32::NAN,
+            f32::from_bits(0x7f80_0001),
+            f32::from_bits(0xffff_ffff),
+        ];
+        for x in specials
+            .into_iter()
+            .chain((0..1_000_000).map(|_| f32::from_bits(rng.bits())))
+        {
+            assert_eq!(is_finite(x), x.is_finite(), "is_finite({:#x})", x.to_bits());
+            assert_eq!(is_positive_finite(x), x.is_finite() && x > 0.0, "{:#x}", x.to_bits());
+        }
+    }
+
+    #[test]
     fn v3_matches_glam() {
         let a = Vec3::new(0.3, -1.7, 2.25);
         let b = Vec3::new(-4.0, 0.125, 1e-3);
@@ -221,7 +265,22 @@ mod tests {
         assert_eq!(va.dot(vb)[0], a.dot(b));
         assert_eq!(va.cross(vb).lane(0), a.cross(b));
         assert_eq!(va.normalize_or_zero().lane(1), b.normalize_or_zero());
-        assert_eq!(V3::<1>::splat(Vec3::ZERO).normalize_or_zero().lane(0), Vec3::ZERO);
+        // Zero, a length whose reciprocal overflows, one that overflows itself, and NaN.
+        for v in [
+            Vec3::ZERO,
+            Vec3::new(1e-39, 0.0, -1e-40),
+            Vec3::new(3e38, -3e38, 1.0),
+            Vec3::new(f32::NAN, 1.0, 0.0),
+            Vec3::new(f32::INFINITY, 0.0, 0.0),
+        ] {
+            let got = V3::<1>::splat(v).normalize_or_zero().lane(0);
+            let want = v.normalize_or_zero();
+            assert_eq!(
+                got.to_array().map(f32::to_bits),
+                want.to_array().map(f32::to_bits),
+                "{v}"
+            );
+        }
         assert_eq!(va.div_each([3.0, 7.0]).lane(1), b / 7.0);
     }
 }
