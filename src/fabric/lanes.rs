@@ -79,6 +79,47 @@ fn low_bits<const N: usize>(x: [f32; N]) -> [u32; N] {
     }
 }
 
+/// Below this magnitude a cell index and its remainder by a repeat's side are exact in `f32`
+/// arithmetic (products of integers below 2^24).
+const SMALL_CELL: f32 = 8_388_608.0;
+
+/// The weave lookup of [`super::weave::classify`], `pattern.warp_up(fi as i64, fj as i64)`,
+/// with the low 32 bits of `fi as i64` and `fj as i64` (all the noise hash reads), for the
+/// integer-valued `fi`, `fj` of [`floor`].
+///
+/// SIMD has no integer division, and `rem_euclid`'s two per pixel cost more than the rest of
+/// the lookup. So where every lane is below 2^23 (every cell of any sane UV layout) the
+/// remainder is taken in floats: `x − m·trunc(x/m)` is exact (integers below 2^24), and since
+/// the division rounds monotonically the quotient is at most one too far from zero, which
+/// leaves the remainder in (−m, m): one `+ m` where it is negative puts it in [0, m), the
+/// same integer `rem_euclid` gives. Otherwise every lane takes the scalar path.
+#[inline(always)]
+fn lookup<const N: usize>(p: &super::weave::Pattern, fi: [f32; N], fj: [f32; N]) -> ([bool; N], [u32; N], [u32; N]) {
+    let small: [bool; N] = each(|i| (fi[i].abs() < SMALL_CELL) & (fj[i].abs() < SMALL_CELL));
+    let sides_small = p.w < (1 << 20) && p.h < (1 << 20);
+    if small.contains(&false) || !sides_small {
+        let (end, pick): ([i64; N], [i64; N]) = (each(|i| fi[i] as i64), each(|i| fj[i] as i64));
+        return (
+            each(|i| p.warp_up(end[i], pick[i])),
+            each(|i| end[i] as u32),
+            each(|i| pick[i] as u32),
+        );
+    }
+    let wrap = |x: [f32; N], m: usize| -> [i32; N] {
+        let m = m as f32;
+        each(|i| {
+            let r = x[i] - m * trunc_small(x[i] / m) as f32;
+            trunc_small(if r < 0.0 { r + m } else { r })
+        })
+    };
+    let (i, j) = (wrap(fi, p.w), wrap(fj, p.h));
+    (
+        each(|k| p.warp_up[j[k] as usize * p.w + i[k] as usize]),
+        each(|k| trunc_small(fi[k]) as u32),
+        each(|k| trunc_small(fj[k]) as u32),
+    )
+}
+
 impl Model {
     /// [`Model::point`] for `N` points.
     #[inline(always)]
@@ -90,9 +131,7 @@ impl Model {
         let (fi, fj) = (floor(big_u), floor(big_v));
         let sigma_u: [f32; N] = each(|i| (2.0 * (big_u[i] - fi[i]) - 1.0) / g.w_warp);
         let sigma_v: [f32; N] = each(|i| (2.0 * (big_v[i] - fj[i]) - 1.0) / g.w_weft);
-        let end: [i64; N] = each(|i| fi[i] as i64);
-        let pick: [i64; N] = each(|i| fj[i] as i64);
-        let warp_top: [bool; N] = each(|i| self.pattern.warp_up(end[i], pick[i]));
+        let (warp_top, end, pick) = lookup(&self.pattern, fi, fj);
         let finite: [bool; N] = each(|i| is_finite(big_u[i]) & is_finite(big_v[i]));
         let on_warp: [bool; N] = each(|i| sigma_u[i].abs() <= 1.0);
         let on_weft: [bool; N] = each(|i| sigma_v[i].abs() <= 1.0);
@@ -184,7 +223,7 @@ impl Model {
 
         // noise::factor, then its fading with the band. The keys `1 + k` and `2 + k` of the
         // slub's knots are i64 sums, whose low 32 bits are those of k plus 1 and 2.
-        let index: [u32; N] = each(|i| if warp[i] { end[i] } else { pick[i] } as u32);
+        let index: [u32; N] = each(|i| if warp[i] { end[i] } else { pick[i] });
         let grain = uniform(warp, index, self.seed, [0; N]);
         let mut f: [f32; N] = each(|i| 1.0 + self.noise * (grain[i] - 0.5));
         if self.slub > 0.0 {
@@ -304,5 +343,50 @@ impl Model {
         let gap = p.color.scale([1.0 / PI; N]);
         let zero = V3::splat(glam::Vec3::ZERO);
         V3::select(p.gap, V3::select(gap_lit, gap, zero), V3::select(yarn_lit, yarn, zero))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fabric::weave::Pattern;
+    use crate::math::xorshift::XorShift32;
+
+    /// The float remainder of [`lookup`] is `rem_euclid`: cells of every sign and magnitude,
+    /// most near multiples of the repeat (where a rounded quotient is one off) and near 2^23,
+    /// in batches mixing both, and any batch with a lane past it on the scalar path.
+    #[test]
+    fn lookup_is_the_scalar_lookup() {
+        let mut rng = XorShift32(0x0bad_5eed);
+        let patterns = [
+            Pattern::plain(),
+            Pattern::twill(2, 1, 1),
+            Pattern::kang(Some(3), 2, 1),
+            Pattern::kang(Some(4), 3, 2),
+            Pattern::kang(None, 1, 1),
+        ];
+        let cell = |rng: &mut XorShift32, m: usize| -> f32 {
+            let bits = rng.bits();
+            let x = match bits % 5 {
+                0 => (bits >> 3) as i32 as f32,
+                1 => (rng.bits() % 16_777_216) as f32 - 8_388_608.0,
+                2 => ((rng.bits() % 100_000) as f32 - 50_000.0) * m as f32 + (bits >> 8 & 3) as f32 - 1.0,
+                3 => ((rng.bits() % 2_000) as f32 - 1_000.0) * 4096.0 * m as f32 - 1.0,
+                _ => (rng.bits() % 200) as f32 - 100.0,
+            };
+            if bits % 997 == 0 { f32::NAN } else { x }
+        };
+        for p in &patterns {
+            for _ in 0..20_000 {
+                let fi: [f32; 8] = each(|_| cell(&mut rng, p.w));
+                let fj: [f32; 8] = each(|_| cell(&mut rng, p.h));
+                let (up, end, pick) = lookup(p, fi, fj);
+                for k in 0..8 {
+                    let (e, q) = (fi[k] as i64, fj[k] as i64);
+                    assert_eq!(up[k], p.warp_up(e, q), "warp_up({}, {}) of {p:?}", fi[k], fj[k]);
+                    assert_eq!((end[k], pick[k]), (e as u32, q as u32), "{} {}", fi[k], fj[k]);
+                }
+            }
+        }
     }
 }
