@@ -19,6 +19,14 @@ pub fn each<T: Copy + Default, const N: usize>(mut f: impl FnMut(usize) -> T) ->
     out
 }
 
+/// Whether any lane of `m` is set: an OR of every lane, without the early exit of
+/// `contains`, so that it compiles to one vector OR and a `movmsk` rather than a branch per
+/// lane.
+#[inline(always)]
+pub fn any<const N: usize>(m: [bool; N]) -> bool {
+    m.iter().fold(false, |a, &b| a | b)
+}
+
 /// `if m { a } else { b }`, lane by lane.
 #[inline(always)]
 pub fn select<const N: usize>(m: [bool; N], a: [f32; N], b: [f32; N]) -> [f32; N] {

@@ -12,7 +12,7 @@
 //! falls back to `libm::powf` itself, so the function equals libm's for every input.
 //! `tests::matches_libm_everywhere` checks this on exhaustive and random inputs.
 
-use super::lanes::each;
+use super::lanes::{any, each, trunc_small};
 
 // libm's constants, by bit pattern so that they are exactly libm's.
 const BP: [f32; 2] = [1.0, 1.5];
@@ -146,8 +146,9 @@ pub fn pow_lanes_inline<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
     // fraction `|z| − trunc(|z|)` is at least ½: the same integer on every lane where it is
     // used (|z| < 150 there).
     let az: [f32; N] = each(|i| f32::from_bits(iz[i] as u32));
-    // Wrapping: a lane of huge |z| saturates and is never used, and must not trap either.
-    let whole: [i32; N] = each(|i| az[i] as i32);
+    // Lanes out of range (|z| ≥ 128, NaN included) go to libm below, so their integer part
+    // only has to be harmless: 0, and every conversion is the one-instruction `trunc_small`.
+    let whole: [i32; N] = each(|i| trunc_small(if az[i] < 256.0 { az[i] } else { 0.0 }));
     let n_z: [i32; N] = each(|i| whole[i].wrapping_add((az[i] - whole[i] as f32 >= 0.5) as i32));
     let m: [i32; N] = each(|i| {
         let m = if jz[i] < 0 { n_z[i].wrapping_neg() } else { n_z[i] };
@@ -171,9 +172,12 @@ pub fn pow_lanes_inline<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
     let normal: [bool; N] = each(|i| (jr[i] >> 23) > 0);
 
     let mut out: [f32; N] = each(|i| f32::from_bits(jr[i] as u32));
-    for i in 0..N {
-        if !(common[i] && in_range[i] && normal[i]) {
-            out[i] = libm::powf(x[i], y[i]);
+    let rare: [bool; N] = each(|i| !(common[i] & in_range[i] & normal[i]));
+    if any(rare) {
+        for i in 0..N {
+            if rare[i] {
+                out[i] = libm::powf(x[i], y[i]);
+            }
         }
     }
     out
