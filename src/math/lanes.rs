@@ -33,16 +33,22 @@ pub fn select<const N: usize>(m: [bool; N], a: [f32; N], b: [f32; N]) -> [f32; N
     each(|i| if m[i] { a[i] } else { b[i] })
 }
 
-/// `f32::floor`, exactly (−0.0 included), from conversions that SSE2 has: every float of
-/// magnitude ≥ 2^23 (and every NaN and ∞) is already an integer and passes through.
+/// `f32::floor`, exactly (−0.0 included), in float adds and selects, which every SIMD set
+/// has: for |x| < 2^23, `x ± 2^23` has a unit last place, so the sum rounds `x` to an
+/// integer, and taking `2^23` back off is exact; one step down where that went above `x`
+/// makes it the floor, and `copysign` keeps the sign of a zero. Every float of magnitude
+/// ≥ 2^23 (and every NaN and ∞) is already an integer and passes through.
+///
+/// (Through `trunc_small` instead, LLVM kept a branch per lane around the conversion.)
 #[inline(always)]
 pub fn floor<const N: usize>(x: [f32; N]) -> [f32; N] {
+    const TWO_23: f32 = 8_388_608.0;
     each(|i| {
         let x = x[i];
-        let small = x.abs() < 8_388_608.0;
-        let t = trunc_small(if small { x } else { 0.0 }) as f32;
-        let t = if t > x { t - 1.0 } else { t };
-        if small { t.copysign(x) } else { x }
+        let c = TWO_23.copysign(x);
+        let t = (x + c) - c;
+        let t = t - if t > x { 1.0 } else { 0.0 };
+        if x.abs() < TWO_23 { t.copysign(x) } else { x }
     })
 }
 
