@@ -94,15 +94,6 @@ impl Target<'_> {
     pub fn index(&self, x: i32, y: i32) -> usize {
         (y - self.y0) as usize * self.stride + (x - self.x0) as usize
     }
-
-    /// The four lanes of the quad at `(qx, qy)` in `buf`, a buffer of this target's shape.
-    #[inline(always)]
-    pub fn quad<T: Copy>(&self, buf: &[T], qx: i32, qy: i32) -> [T; 4] {
-        let i = self.index(qx, qy);
-        let s = self.stride;
-        let (top, bottom) = (&buf[i..i + 2], &buf[i + s..i + s + 2]);
-        [top[0], top[1], bottom[0], bottom[1]]
-    }
 }
 
 /// Lane offsets within a quad.
@@ -231,22 +222,18 @@ pub fn interpolate_lane<S: Shader>(
 }
 
 /// The lanes of `mask` whose depth `z` passes the LESS test against the target (NaN fails).
-/// Every lane is compared, without a branch per lane (the lanes of small triangles are
-/// unpredictable): the target's buffers are padded to even sides (`target::Buffers`), so all
-/// four pixels of a quad are there to read even where an odd frame edge cuts it.
+/// Every lane is compared at once ([`super::quad32`]), without a branch per lane (the lanes
+/// of small triangles are unpredictable): the target's buffers are padded to even sides
+/// (`target::Buffers`), so all four pixels of a quad are there to read even where an odd
+/// frame edge cuts it.
 #[inline(always)]
 pub fn depth_pass(target: &Target<'_>, qx: i32, qy: i32, z: &[f32; 4], mask: u32) -> u32 {
-    let d = target.quad(target.depth, qx, qy);
-    let mut pass = 0;
-    for l in 0..4 {
-        pass |= ((z[l] < d[l]) as u32) << l;
-    }
-    mask & pass
+    super::quad32::less(target.depth, target.index(qx, qy), target.stride, z, mask)
 }
 
 /// Writes `value[l]` into lane `l`'s pixel of `buf` for the lanes in `mask` and leaves the
 /// others as they were: four stores, with no branch per lane. `buf` is row-major with
-/// `stride`, and `i` is the index of the quad's top-left pixel (see [`Target::quad`]).
+/// `stride`, and `i` is the index of the quad's top-left pixel (see [`super::quad32`]).
 #[inline(always)]
 pub fn store_lanes<T: Copy>(buf: &mut [T], i: usize, stride: usize, mask: u32, value: [T; 4]) {
     let (top, bottom) = buf[i..i + stride + 2].split_at_mut(stride);
@@ -309,7 +296,7 @@ pub fn shade_quad<S: Shader>(
         }
     }
     if S::DEPTH_TEST {
-        store_lanes(target.depth, i, stride, mask, z);
+        super::quad32::store(target.depth, i, stride, mask, z);
     }
     u64::from(mask.count_ones())
 }

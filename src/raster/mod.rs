@@ -26,6 +26,7 @@ pub mod bin;
 pub mod clip;
 pub mod fragment;
 pub mod naive;
+pub mod quad32;
 pub mod setup;
 pub mod step;
 pub mod target;

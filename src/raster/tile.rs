@@ -12,6 +12,7 @@
 
 use super::bin::{Grid, TileRect};
 use super::fragment::{self, Fragment, LaneFloats, Quad, Target};
+use super::quad32;
 use super::setup::{Batch, Triangle};
 use super::step::Stepper;
 use super::target::{Buffers, DEPTH_CLEAR, resolve_row};
@@ -208,11 +209,9 @@ impl Quads for Visible<'_, '_> {
     fn quad(&mut self, tri: &Triangle, qx: i32, qy: i32, e: &LaneFloats, mask: u32) {
         let (_, z) = fragment::lane_depths(tri, e);
         let pass = fragment::depth_pass(self.target, qx, qy, &z, mask);
-        for l in fragment::lanes(pass) {
-            let px = self.target.index(qx + fragment::LANE_DX[l], qy + fragment::LANE_DY[l]);
-            self.target.depth[px] = z[l];
-            self.ids[px] = self.id;
-        }
+        let (i, stride) = (self.target.index(qx, qy), self.target.stride);
+        quad32::store(self.target.depth, i, stride, pass, z);
+        quad32::store(self.ids, i, stride, pass, [self.id; 4]);
     }
 }
 
