@@ -171,9 +171,8 @@ pub fn run_binned<S: Shader>(
     bin: bool,
 ) -> Stats {
     let vol = clip_volume(cfg);
-    verts.codes.clear();
+    // Every element is written below: the kept buffers are only resized, not cleared.
     verts.codes.resize(clip.len(), 0);
-    verts.snapped.clear();
     verts.snapped.resize(clip.len(), Snapped::default());
     verts
         .codes

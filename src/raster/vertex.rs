@@ -34,7 +34,9 @@ pub const BATCH: usize = 8;
 
 /// [`run`] into a buffer kept from frame to frame (the order is the vertices' order).
 pub fn run_into<S: Shader>(shader: &S, vertices: &[S::Vertex], out: &mut Vec<ClipVertex>) {
-    out.clear();
+    // Every element is written below, so what a kept buffer held is not cleared first (that
+    // was a 3 MB single-threaded fill per frame of the bench scene): only a longer mesh than
+    // the last frame's extends it.
     out.resize(vertices.len(), ClipVertex::new(Vec4::ZERO));
     out.par_chunks_mut(BATCH)
         .zip(vertices.par_chunks(BATCH))
