@@ -19,6 +19,7 @@
 //! path is tested against. Debug views, whose values are already display values, use
 //! [`encode_direct`] instead.
 
+use crate::math::simd::Isa;
 use std::sync::OnceLock;
 
 /// sRGB decoding (sRGB-encoded value in [0, 1] → linear), in f64.
@@ -61,8 +62,9 @@ struct Tables {
     /// [`thresholds`] and a last entry of +∞, so that the count may look one past `T_255`.
     t: [f32; 257],
     /// One more bucket than [`BUCKETS`]: the one of 1.0, where every value at or above 1 is
-    /// clamped, with code 255.
-    first: Box<[u8; BUCKETS + 1]>,
+    /// clamped, with code 255. Then three bytes of padding, so that a 4-byte gather at any
+    /// bucket stays inside ([`encode_slice`]).
+    first: Box<[u8; BUCKETS + 4]>,
 }
 
 fn tables() -> &'static Tables {
@@ -70,8 +72,8 @@ fn tables() -> &'static Tables {
     TABLES.get_or_init(|| {
         let mut t = [f32::INFINITY; 257];
         t[..256].copy_from_slice(thresholds());
-        let mut first = Box::new([0u8; BUCKETS + 1]);
-        for (b, code) in first.iter_mut().enumerate() {
+        let mut first = Box::new([0u8; BUCKETS + 4]);
+        for (b, code) in first[..=BUCKETS].iter_mut().enumerate() {
             *code = encode_with(thresholds(), f32::from_bits((b as u32) << 16));
         }
         for (b, &code) in first[..BUCKETS].iter().enumerate() {
@@ -105,6 +107,80 @@ fn encode_fast(tab: &Tables, c: f32) -> u8 {
     // At most two thresholds follow within the bucket (checked when the table is built).
     let k = k + (x >= tab.t[k + 1]) as usize;
     (k + (x >= tab.t[k + 1]) as usize) as u8
+}
+
+/// [`encode_channel`] of each value of `src` into the byte of `dst` at the same index: a row
+/// of RGB floats becomes its RGB bytes. Lengths must match.
+///
+/// With AVX2 ([`Isa::avx2`]) eight values at a time: the clamp in vector registers and the
+/// three table reads as gathers (the bucket's code, then the next threshold, twice), which
+/// per channel replaces three dependent scalar loads and a dozen instructions. The same
+/// reads and comparisons as [`encode_channel`], so the same bytes.
+pub fn encode_slice(isa: Isa, src: &[f32], dst: &mut [u8]) {
+    assert_eq!(src.len(), dst.len(), "encode_slice: one byte per value");
+    let tab = tables();
+    #[cfg(target_arch = "x86_64")]
+    if isa.avx2() {
+        // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
+        return unsafe { encode_slice_avx2(tab, src, dst) };
+    }
+    let _ = isa;
+    for (d, &c) in dst.iter_mut().zip(src) {
+        *d = encode_fast(tab, c);
+    }
+}
+
+/// [`encode_slice`] in AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+fn encode_slice_avx2(tab: &Tables, src: &[f32], dst: &mut [u8]) {
+    use core::arch::x86_64::{
+        __m128i, _CMP_GE_OQ, _mm_storel_epi64, _mm_unpacklo_epi32, _mm256_and_si256, _mm256_castps_si256,
+        _mm256_castsi256_ps, _mm256_castsi256_si128, _mm256_cmp_ps, _mm256_extracti128_si256, _mm256_i32gather_epi32,
+        _mm256_i32gather_ps, _mm256_loadu_ps, _mm256_max_ps, _mm256_min_epi32, _mm256_packus_epi16,
+        _mm256_packus_epi32, _mm256_set1_epi32, _mm256_setzero_ps, _mm256_srli_epi32, _mm256_sub_epi32,
+    };
+    let n = src.len() / 8 * 8;
+    let (first, next) = (tab.first.as_ptr().cast::<i32>(), tab.t[1..].as_ptr());
+    for i in (0..n).step_by(8) {
+        // SAFETY: `i + 8 ≤ n ≤ src.len() = dst.len()`, so the load reads `src[i..i + 8]` and
+        // the store writes `dst[i..i + 8]`. Gathers: a bucket is at most `BUCKETS` (the bits
+        // are clamped to 1.0's), and `first` has three bytes past it for the 4-byte read; a
+        // code is at most 255 before each step, so `next` (`t[1..]`, 256 floats) is read at
+        // most at 255.
+        unsafe {
+            // encode_fast: clamp in the bits, then the bucket's code and two comparisons. `max`
+            // returns its second operand (0) for NaN, as `f32::max` does here.
+            let bits = _mm256_min_epi32(
+                _mm256_and_si256(
+                    _mm256_castps_si256(_mm256_max_ps(_mm256_loadu_ps(src.as_ptr().add(i)), _mm256_setzero_ps())),
+                    _mm256_set1_epi32(0x7fff_ffff),
+                ),
+                _mm256_set1_epi32(0x3f80_0000),
+            );
+            let x = _mm256_castsi256_ps(bits);
+            let k = _mm256_and_si256(
+                _mm256_i32gather_epi32::<1>(first, _mm256_srli_epi32::<16>(bits)),
+                _mm256_set1_epi32(0xff),
+            );
+            // A true comparison is all ones, −1: subtracting it counts the threshold.
+            let k = _mm256_sub_epi32(
+                k,
+                _mm256_castps_si256(_mm256_cmp_ps::<_CMP_GE_OQ>(x, _mm256_i32gather_ps::<4>(next, k))),
+            );
+            let k = _mm256_sub_epi32(
+                k,
+                _mm256_castps_si256(_mm256_cmp_ps::<_CMP_GE_OQ>(x, _mm256_i32gather_ps::<4>(next, k))),
+            );
+            // Eight codes (each ≤ 255) to eight bytes: the packs work within 128-bit halves.
+            let b = _mm256_packus_epi16(_mm256_packus_epi32(k, k), _mm256_packus_epi32(k, k));
+            let out = _mm_unpacklo_epi32(_mm256_castsi256_si128(b), _mm256_extracti128_si256::<1>(b));
+            _mm_storel_epi64(dst.as_mut_ptr().add(i).cast::<__m128i>(), out);
+        }
+    }
+    for (d, &c) in dst[n..].iter_mut().zip(&src[n..]) {
+        *d = encode_fast(tab, c);
+    }
 }
 
 /// The definition: the number of thresholds `≤ c`, by binary search.
@@ -197,6 +273,49 @@ mod tests {
             0.99999994,
         ] {
             assert_eq!(encode_channel(c), encode_channel_reference(c), "c = {c:e}");
+        }
+    }
+
+    /// The slice encoder, in every instruction set this machine has, is the definition: on
+    /// the values next to every threshold, a sweep of [0, 1.5] and its negatives, the special
+    /// values and random bit patterns, at every length up to 17 (the vector body and its tail).
+    #[test]
+    fn slices_are_the_definition() {
+        let mut v: Vec<f32> = thresholds()
+            .iter()
+            .skip(1)
+            .flat_map(|t| (-4i32..=4).map(move |d| f32::from_bits((t.to_bits() as i32 + d) as u32)))
+            .collect();
+        v.extend(
+            (0..1.5f32.to_bits())
+                .step_by(97)
+                .flat_map(|b| [f32::from_bits(b), -f32::from_bits(b)]),
+        );
+        v.extend([
+            f32::NAN,
+            -f32::NAN,
+            -0.0,
+            f32::MAX,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            1.0,
+            0.99999994,
+        ]);
+        let mut rng = crate::math::xorshift::XorShift32(0xc0de_cafe);
+        v.extend((0..100_000).map(|_| f32::from_bits(rng.bits())));
+        let want: Vec<u8> = v.iter().map(|&c| encode_channel_reference(c)).collect();
+        for simd in crate::math::simd::Simd::available() {
+            let isa = simd.resolve().unwrap();
+            let mut got = vec![0u8; v.len()];
+            encode_slice(isa, &v, &mut got);
+            for (i, (&g, &w)) in got.iter().zip(&want).enumerate() {
+                assert_eq!(g, w, "{}: c = {:e} ({:#x})", simd.name(), v[i], v[i].to_bits());
+            }
+            for len in 0..=17 {
+                let mut got = vec![0u8; len];
+                encode_slice(isa, &v[1000..1000 + len], &mut got);
+                assert_eq!(got, want[1000..1000 + len], "{}, length {len}", simd.name());
+            }
         }
     }
 

@@ -4,9 +4,11 @@
 //! x86-64, for AVX2, which `auto` picks when the CPU has it. The copies are few and large, one
 //! per batch of work, so that the choice is made once per batch and the build stays quick:
 //! the lit fabric modes' 16 pixels with the whole model inlined ([`crate::shade::fabric`]),
-//! Phong's 16 pixels and Gouraud's 8 vertices ([`crate::shade::blinn_phong`]), and `pow`
-//! ([`super::pow::pow_lanes_avx2`]). AVX2 holds eight lanes to SSE2's four, with the blends
-//! and the 32-bit integer lanes that the weave and the noise want.
+//! Phong's 16 pixels and Gouraud's 8 vertices ([`crate::shade::blinn_phong`]), `pow`
+//! ([`super::pow::pow_lanes_avx2`]), and the sRGB encoding of a run of pixels
+//! ([`crate::color::encode_slice`], whose table reads are gathers in AVX2; the rasterizer
+//! learns the set from [`crate::raster::Shader::isa`]). AVX2 holds eight lanes to SSE2's
+//! four, with the blends and the 32-bit integer lanes that the weave and the noise want.
 //!
 //! The image is the same in each, bit for bit. Rust neither fuses nor reorders floating-point
 //! operations: no `a·b + c` becomes an FMA unless the source says `mul_add`, which woven never
@@ -145,8 +147,8 @@ mod tests {
                 }
             }
         }
-        // lit fabric lanes, Phong's fragments, Gouraud's vertices, pow.
-        assert_eq!(copies, 4);
+        // lit fabric lanes, Phong's fragments, Gouraud's vertices, pow, the sRGB encoder.
+        assert_eq!(copies, 5);
     }
 
     #[test]

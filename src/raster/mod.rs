@@ -113,6 +113,13 @@ pub trait Shader: Sync {
     }
     /// The colour buffer's initial value.
     fn clear_color(&self) -> Vec3;
+    /// The instruction set the rasterizer may use for this shader's frames besides the
+    /// baseline (today the sRGB resolve, [`crate::color::encode_slice`]): the one the shader
+    /// was made for, so that `--simd baseline` runs the baseline end to end.
+    #[inline]
+    fn isa(&self) -> crate::math::simd::Isa {
+        crate::math::simd::Isa::BASELINE
+    }
     /// Maps the accumulated colour to the value that is encoded (default: unchanged).
     #[inline]
     fn resolve(&self, c: Vec3) -> Vec3 {

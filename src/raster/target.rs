@@ -88,6 +88,40 @@ pub fn resolve_pixel<S: Shader>(shader: &S, c: Vec3) -> [u8; 3] {
     }
 }
 
+/// [`resolve_row`] of an sRGB shader: runs of pixels resolved into floats, encoded together
+/// ([`color::encode_slice`], eight channels at a time where the shader's [`Shader::isa`] has
+/// AVX2), then the unwritten pixels among them overwritten with the clear colour's bytes.
+/// Each byte is [`resolve_pixel`]'s: the same resolve and per-channel encoding.
+fn resolve_row_srgb<S: Shader>(shader: &S, src: &[Vec3], unwritten: Option<(&[f32], Vec3)>, dst: &mut [u8]) {
+    const RUN: usize = 16;
+    let isa = shader.isa();
+    let background = unwritten.map(|(_, clear)| resolve_pixel(shader, clear));
+    let mut flat = [0.0f32; 3 * RUN];
+    for (run, (src, dst)) in src.chunks(RUN).zip(dst.chunks_mut(3 * RUN)).enumerate() {
+        let depth = unwritten.map(|(depth, _)| &depth[run * RUN..run * RUN + src.len()]);
+        if let (Some(depth), Some(background)) = (depth, background) {
+            // Most of a frame is background, in long runs: no need to encode those.
+            if depth.iter().all(|&d| d == DEPTH_CLEAR) {
+                for px in dst.chunks_exact_mut(3) {
+                    px.copy_from_slice(&background);
+                }
+                continue;
+            }
+        }
+        for (f, &c) in flat.chunks_exact_mut(3).zip(src) {
+            f.copy_from_slice(&shader.resolve(c).to_array());
+        }
+        color::encode_slice(isa, &flat[..3 * src.len()], dst);
+        if let (Some(depth), Some(background)) = (depth, background) {
+            for (px, &d) in dst.chunks_exact_mut(3).zip(depth) {
+                if d == DEPTH_CLEAR {
+                    px.copy_from_slice(&background);
+                }
+            }
+        }
+    }
+}
+
 /// Resolves a row of pixels into `dst` (3 bytes each), each the bytes of [`resolve_pixel`].
 ///
 /// With `unwritten = Some((depth, clear))` a pixel whose depth is still [`DEPTH_CLEAR`] is the
@@ -99,6 +133,9 @@ pub fn resolve_pixel<S: Shader>(shader: &S, c: Vec3) -> [u8; 3] {
 /// exact bits. On the lit surface it measured slower than encoding every pixel.
 #[inline]
 pub fn resolve_row<S: Shader>(shader: &S, src: &[Vec3], unwritten: Option<(&[f32], Vec3)>, dst: &mut [u8]) {
+    if S::ENCODING == Encoding::Srgb {
+        return resolve_row_srgb(shader, src, unwritten, dst);
+    }
     let dst = dst.chunks_exact_mut(3);
     if let Some((depth, clear)) = unwritten {
         // The background comes in runs, the surface hardly ever repeats a colour (lit or

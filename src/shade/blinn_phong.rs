@@ -8,6 +8,7 @@
 use super::{Uniforms, facing_normal};
 use crate::math;
 use crate::math::lanes::{V3, each, select};
+use crate::math::simd::Isa;
 use crate::mesh::Vertex;
 use crate::raster::vertex::BATCH;
 use crate::raster::{ClipVertex, Fragment, Shader};
@@ -138,6 +139,9 @@ impl Shader for Gouraud {
     fn clear_color(&self) -> Vec3 {
         self.u.background
     }
+    fn isa(&self) -> Isa {
+        self.u.isa
+    }
 }
 
 impl Gouraud {
@@ -207,6 +211,9 @@ impl Shader for Phong {
 
     fn clear_color(&self) -> Vec3 {
         self.u.background
+    }
+    fn isa(&self) -> Isa {
+        self.u.isa
     }
 }
 

@@ -10,6 +10,7 @@ use super::{Uniforms, facing_normal};
 use crate::fabric::model::{Model, Point};
 use crate::fabric::{Yarn, filter, noise};
 use crate::math::lanes::{V3, each};
+use crate::math::simd::Isa;
 use crate::mesh::Vertex;
 use crate::raster::{ClipVertex, Encoding, Fragment, Shader};
 use glam::Vec3;
@@ -231,6 +232,9 @@ impl<const LOOK: u8> Shader for FabricShader<LOOK> {
         } else {
             Vec3::splat(0.08)
         }
+    }
+    fn isa(&self) -> Isa {
+        self.u.isa
     }
 }
 
