@@ -3,7 +3,8 @@
 //! The shaders' lanes are compiled twice: for the build's target (SSE2 on any x86-64) and, on
 //! x86-64, for AVX2, which `auto` picks when the CPU has it. The copies are few and large, one
 //! per batch of work, so that the choice is made once per batch and the build stays quick:
-//! the lit fabric modes' 16 pixels with the whole model inlined ([`crate::shade::fabric`]),
+//! the lit fabric modes' 16 pixels ([`crate::shade::fabric`]) and the two stages of the
+//! model they call ([`crate::fabric::model::Model::points_in`]),
 //! Phong's 16 pixels and Gouraud's 8 vertices ([`crate::shade::blinn_phong`]), `pow`
 //! ([`super::pow::pow_lanes_avx2`]), and the sRGB encoding of a run of pixels
 //! ([`crate::color::encode_slice`], whose table reads are gathers in AVX2; the rasterizer
@@ -147,8 +148,9 @@ mod tests {
                 }
             }
         }
-        // lit fabric lanes, Phong's fragments, Gouraud's vertices, pow, the sRGB encoder.
-        assert_eq!(copies, 5);
+        // lit fabric lanes and the model's two stages, Phong's fragments, Gouraud's vertices,
+        // pow, the sRGB encoder.
+        assert_eq!(copies, 7);
     }
 
     #[test]

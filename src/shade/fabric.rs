@@ -109,8 +109,8 @@ impl<const LOOK: u8> FabricShader<LOOK> {
         self.lit_lanes_in(f, mask)
     }
 
-    /// [`Self::lit_lanes`]'s body, inlined into each instruction set's copy with the whole
-    /// model (whose functions are `#[inline(always)]` for this).
+    /// [`Self::lit_lanes`]'s body, inlined into each instruction set's copy; the model's two
+    /// stages are calls of their own in the same set ([`Model::points_in`]).
     #[inline(always)]
     fn lit_lanes_in<const L: usize>(&self, f: &[Fragment<'_>; L], mask: u32) -> [Vec3; L] {
         let g = &self.model.grid;
@@ -120,7 +120,7 @@ impl<const LOOK: u8> FabricShader<LOOK> {
             let f = &f[i];
             filter::cells_per_pixel(f.ddx(UV), f.ddx(UV + 1), f.ddy(UV), f.ddy(UV + 1), g.ends, g.picks)
         });
-        let pt = self.model.points(u, v, cells, Self::FULL_MODEL);
+        let pt = self.model.points_in(self.u.isa, u, v, cells, Self::FULL_MODEL);
 
         // Frame::at
         let geo = V3::from_vecs(each(|i| f[i].vec3(N))).normalize_or_zero();
@@ -143,7 +143,7 @@ impl<const LOOK: u8> FabricShader<LOOK> {
             if !lit.contains(&true) {
                 continue;
             }
-            let add = self.model.brdf_lanes(&pt, k1, k2, Self::FULL_MODEL) * e.scale(k1.z);
+            let add = self.model.brdf_lanes_in(self.u.isa, &pt, k1, k2, Self::FULL_MODEL) * e.scale(k1.z);
             c = V3::select(lit, c + add, c);
         }
         each(|i| if mask & (1 << i) == 0 { Vec3::ZERO } else { c.lane(i) })
