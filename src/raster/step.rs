@@ -2,21 +2,24 @@
 //!
 //! A visited quad needs twelve edge values (three edges × four lanes) and the sign of each,
 //! biased by the fill rule. On this scene's ~8-pixel triangles the walk visits two quads for
-//! every one it covers, so this test is the walk's inner loop. On x86-64 it runs in two-lane
-//! `i64` SIMD: SSE2, which every x86-64 CPU has, so there is nothing to dispatch. Each edge's
-//! value sits in both halves of a register, the lane offsets and biases are added per quad,
-//! the three edges are OR-ed and `movmskpd` reads the sign bits. Elsewhere the same arithmetic
-//! runs on plain integers.
+//! every one it covers, so this test is the walk's inner loop. On x86-64 it runs in SSE2,
+//! which every x86-64 CPU has, so there is nothing to dispatch, with one of two steppers
+//! ([`Step`]):
 //!
-//! Integers either way, so the values and masks equal [`fragment::edges_at`] and
-//! [`fragment::coverage`] of the same quad exactly, the definitions the naive oracle uses; the
-//! tests below hold both implementations to them.
+//! * [`Stepper32`], for a walk whose lane values all fit in `i32` (most: an edge function is
+//!   affine, so its extremes over the walked rectangle are at the corners, which
+//!   [`fits_i32`] checks once per walk). Each edge's four biased lane values sit in one
+//!   register: a step is one add per edge, the mask two ORs and a `movmskps`, and the floats
+//!   for interpolation four conversions at a time.
+//! * [`Stepper`], for the others, in two-lane `i64`: each edge's value in both halves of a
+//!   register, the lane offsets and biases added per quad, the three edges OR-ed and
+//!   `movmskpd` reading the sign bits; the floats converted one lane at a time.
 //!
-//! A covered quad's twelve values are then converted to floats for interpolation
-//! ([`fragment::LaneFloats`]). SSE2 converts `i32` four at a time but `i64` one at a time, so
-//! for a walk whose edge values all fit in `i32` (most: an edge function is affine, so its
-//! extremes over the walked rectangle are at the corners, which are checked once per walk)
-//! the lanes are added and converted as `i32`: the same integers, so the same floats.
+//! Elsewhere the same arithmetic runs on plain integers. Integers in every case (the narrow
+//! steps wrap only past a walk's last quad, whose values are never read), so the values and
+//! masks equal [`fragment::edges_at`] and [`fragment::coverage`] of the same quad exactly, the
+//! definitions the naive oracle uses, and converting an integer gives the same float from
+//! either width. The tests below hold every stepper to them.
 
 use super::fragment::{self, LaneFloats, Lanes};
 use super::setup::Triangle;
@@ -25,8 +28,9 @@ use super::setup::Triangle;
 mod imp {
     use super::{LaneFloats, Lanes, Triangle};
     use core::arch::x86_64::{
-        __m128i, _mm_add_epi32, _mm_add_epi64, _mm_castsi128_pd, _mm_cvtepi32_ps, _mm_cvtsi128_si32, _mm_cvtsi128_si64,
-        _mm_movemask_pd, _mm_or_si128, _mm_set_epi32, _mm_set_epi64x, _mm_set1_epi32, _mm_set1_epi64x, _mm_storeu_ps,
+        __m128i, _mm_add_epi32, _mm_add_epi64, _mm_castsi128_pd, _mm_castsi128_ps, _mm_cvtepi32_ps, _mm_cvtsi128_si64,
+        _mm_movemask_pd, _mm_movemask_ps, _mm_or_si128, _mm_set_epi32, _mm_set_epi64x, _mm_set1_epi32, _mm_set1_epi64x,
+        _mm_storeu_ps, _mm_storeu_si128, _mm_sub_epi32,
     };
 
     // SAFETY (every `unsafe` block below): the intrinsics are SSE2 register arithmetic (the one
@@ -37,7 +41,7 @@ mod imp {
     #[derive(Clone, Copy)]
     pub struct Values([__m128i; 3]);
 
-    /// One triangle's per-walk constants.
+    /// One triangle's per-walk constants, for walks whose lanes need `i64`.
     pub struct Stepper {
         /// Lane offsets plus the fill-rule bias, lanes 0 and 1 (`[bias, a + bias]`).
         top: [__m128i; 3],
@@ -46,29 +50,18 @@ mod imp {
         /// One quad to the right (`2a`) and one down (`2b`).
         right: [__m128i; 3],
         down: [__m128i; 3],
-        /// The unbiased lane offsets `[0, a, b, a + b]`, for [`Stepper::lanes`].
+        /// The unbiased lane offsets `[0, a, b, a + b]`, for [`super::Step::lanes`].
         offsets: [[i64; 4]; 3],
-        /// The same offsets wrapped to `i32` (the sums are exact where they fit), and whether
-        /// every lane of the walk fits.
-        offsets32: [__m128i; 3],
-        narrow: bool,
     }
 
     impl Stepper {
-        /// The constants of a walk over the lanes in `bounds` (`[x0, y0, x1, y1]`, inclusive).
         #[inline(always)]
-        pub fn new(tri: &Triangle, bounds: [i32; 4]) -> Stepper {
+        pub fn new(tri: &Triangle) -> Stepper {
             let offsets = super::offsets(tri);
             let bias = tri.bias.map(i64::from);
-            let narrow = super::fits_i32(tri, bounds);
             // SAFETY: see the module comment.
             unsafe {
                 Stepper {
-                    offsets32: offsets.map(|o| {
-                        let w = o.map(|v| v as i32);
-                        _mm_set_epi32(w[3], w[2], w[1], w[0])
-                    }),
-                    narrow,
                     top: core::array::from_fn(|i| _mm_set_epi64x(offsets[i][1] + bias[i], offsets[i][0] + bias[i])),
                     bottom: core::array::from_fn(|i| _mm_set_epi64x(offsets[i][3] + bias[i], offsets[i][2] + bias[i])),
                     right: tri.edges.map(|e| _mm_set1_epi64x(2 * e.a())),
@@ -77,15 +70,19 @@ mod imp {
                 }
             }
         }
+    }
+
+    impl super::Step for Stepper {
+        type Values = Values;
 
         #[inline(always)]
-        pub fn at(&self, tri: &Triangle, x: i32, y: i32) -> Values {
+        fn at(&self, tri: &Triangle, x: i32, y: i32) -> Values {
             // SAFETY: see the module comment.
             Values(tri.edges.map(|e| unsafe { _mm_set1_epi64x(e.at(x, y)) }))
         }
 
         #[inline(always)]
-        pub fn mask(&self, v: &Values) -> u32 {
+        fn mask(&self, v: &Values) -> u32 {
             let [e0, e1, e2] = v.0;
             // A lane is outside when any of its biased edge values is negative: the OR of the
             // three has its sign bit set, which `movmskpd` reads for both lanes at once.
@@ -101,7 +98,7 @@ mod imp {
         }
 
         #[inline(always)]
-        pub fn right(&self, v: &Values) -> Values {
+        fn right(&self, v: &Values) -> Values {
             // SAFETY: see the module comment.
             Values(core::array::from_fn(|i| unsafe {
                 _mm_add_epi64(v.0[i], self.right[i])
@@ -109,29 +106,18 @@ mod imp {
         }
 
         #[inline(always)]
-        pub fn down(&self, v: &Values) -> Values {
+        fn down(&self, v: &Values) -> Values {
             // SAFETY: see the module comment.
             Values(core::array::from_fn(|i| unsafe { _mm_add_epi64(v.0[i], self.down[i]) }))
         }
 
         #[inline(always)]
-        pub fn floats(&self, v: &Values) -> LaneFloats {
-            if !self.narrow {
-                return super::fragment::lane_floats(&self.lanes(v));
-            }
-            let mut out = [[0.0; 4]; 3];
-            for (i, o) in out.iter_mut().enumerate() {
-                // SAFETY: see the module comment; the store writes `o`'s four floats.
-                unsafe {
-                    let e = _mm_set1_epi32(_mm_cvtsi128_si32(v.0[i]));
-                    _mm_storeu_ps(o.as_mut_ptr(), _mm_cvtepi32_ps(_mm_add_epi32(e, self.offsets32[i])));
-                }
-            }
-            out
+        fn floats(&self, v: &Values) -> LaneFloats {
+            super::fragment::lane_floats(&self.lanes(v))
         }
 
         #[inline(always)]
-        pub fn lanes(&self, v: &Values) -> Lanes {
+        fn lanes(&self, v: &Values) -> Lanes {
             core::array::from_fn(|i| {
                 // SAFETY: see the module comment.
                 let e = unsafe { _mm_cvtsi128_si64(v.0[i]) };
@@ -139,11 +125,121 @@ mod imp {
             })
         }
     }
+
+    /// A narrow walk's lanes: each edge's four lane values, biased by the fill rule, as
+    /// `i32` in one register, so that a quad's mask is two ORs and a `movmskps`.
+    #[derive(Clone, Copy)]
+    pub struct Narrow([__m128i; 3]);
+
+    /// The stepper of a walk whose every lane value fits in `i32` ([`super::fits_i32`]).
+    /// The steps wrap past the walk's last quad, whose values are never read.
+    pub struct Stepper32 {
+        /// Lane offsets plus the fill-rule bias (`[bias, a + bias, b + bias, a + b + bias]`).
+        lanes: [__m128i; 3],
+        bias: [__m128i; 3],
+        right: [__m128i; 3],
+        down: [__m128i; 3],
+    }
+
+    impl Stepper32 {
+        /// The caller must have checked the walk's lanes with [`super::fits_i32`].
+        #[inline(always)]
+        pub fn new(tri: &Triangle) -> Stepper32 {
+            let offsets = super::offsets(tri);
+            let bias = tri.bias.map(i32::from);
+            // SAFETY: see the module comment. Where the lanes fit, so do the offsets between
+            // them and two of them (the steps), and wrapping is the arithmetic of the lanes.
+            unsafe {
+                Stepper32 {
+                    lanes: core::array::from_fn(|i| {
+                        let w = offsets[i].map(|o| (o as i32).wrapping_add(bias[i]));
+                        _mm_set_epi32(w[3], w[2], w[1], w[0])
+                    }),
+                    bias: bias.map(|b| _mm_set1_epi32(b)),
+                    right: tri.edges.map(|e| _mm_set1_epi32((2 * e.a()) as i32)),
+                    down: tri.edges.map(|e| _mm_set1_epi32((2 * e.b()) as i32)),
+                }
+            }
+        }
+    }
+
+    impl super::Step for Stepper32 {
+        type Values = Narrow;
+
+        #[inline(always)]
+        fn at(&self, tri: &Triangle, x: i32, y: i32) -> Narrow {
+            // SAFETY: see the module comment.
+            Narrow(core::array::from_fn(|i| unsafe {
+                _mm_add_epi32(_mm_set1_epi32(tri.edges[i].at(x, y) as i32), self.lanes[i])
+            }))
+        }
+
+        #[inline(always)]
+        fn mask(&self, v: &Narrow) -> u32 {
+            let [e0, e1, e2] = v.0;
+            // SAFETY: see the module comment.
+            let out = unsafe { _mm_movemask_ps(_mm_castsi128_ps(_mm_or_si128(_mm_or_si128(e0, e1), e2))) as u32 };
+            !out & 0b1111
+        }
+
+        #[inline(always)]
+        fn right(&self, v: &Narrow) -> Narrow {
+            // SAFETY: see the module comment.
+            Narrow(core::array::from_fn(|i| unsafe {
+                _mm_add_epi32(v.0[i], self.right[i])
+            }))
+        }
+
+        #[inline(always)]
+        fn down(&self, v: &Narrow) -> Narrow {
+            // SAFETY: see the module comment.
+            Narrow(core::array::from_fn(|i| unsafe { _mm_add_epi32(v.0[i], self.down[i]) }))
+        }
+
+        #[inline(always)]
+        fn floats(&self, v: &Narrow) -> LaneFloats {
+            let mut out = [[0.0; 4]; 3];
+            for (i, o) in out.iter_mut().enumerate() {
+                // SAFETY: see the module comment; the store writes `o`'s four floats.
+                unsafe { _mm_storeu_ps(o.as_mut_ptr(), _mm_cvtepi32_ps(_mm_sub_epi32(v.0[i], self.bias[i]))) };
+            }
+            out
+        }
+
+        #[inline(always)]
+        fn lanes(&self, v: &Narrow) -> Lanes {
+            let mut out = [[0i32; 4]; 3];
+            for (i, o) in out.iter_mut().enumerate() {
+                // SAFETY: see the module comment; the store writes `o`'s four integers.
+                unsafe { _mm_storeu_si128(o.as_mut_ptr().cast(), _mm_sub_epi32(v.0[i], self.bias[i])) };
+            }
+            out.map(|l| l.map(i64::from))
+        }
+    }
 }
 
 #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
 mod imp {
     pub use super::portable::{Stepper, Values};
+    /// Other targets walk narrow rectangles with the plain stepper too.
+    pub type Stepper32 = Stepper;
+}
+
+/// What the walk asks of a stepper: the wide one ([`Stepper`], `i64` lanes) or, where the
+/// walk's lanes fit, the narrow one ([`Stepper32`]).
+pub trait Step {
+    type Values: Copy;
+    /// The values of the quad whose top-left pixel is `(x, y)`.
+    fn at(&self, tri: &Triangle, x: i32, y: i32) -> Self::Values;
+    /// The quad's coverage mask (bit `l` = lane `l`), with the fill rule.
+    fn mask(&self, v: &Self::Values) -> u32;
+    /// One quad to the right, and one down.
+    fn right(&self, v: &Self::Values) -> Self::Values;
+    fn down(&self, v: &Self::Values) -> Self::Values;
+    /// The lanes' edge values as floats ([`fragment::LaneFloats`]).
+    fn floats(&self, v: &Self::Values) -> LaneFloats;
+    /// The lanes' edge values ([`fragment::Lanes`]).
+    fn lanes(&self, v: &Self::Values) -> Lanes;
 }
 
 /// The same stepper on plain integers: what other targets run, and what the SIMD one is
@@ -162,51 +258,55 @@ mod portable {
 
     impl Stepper {
         #[inline(always)]
-        pub fn new(tri: &Triangle, _bounds: [i32; 4]) -> Stepper {
+        pub fn new(tri: &Triangle) -> Stepper {
             Stepper {
                 offsets: super::offsets(tri),
                 bias: tri.bias,
             }
         }
+    }
+
+    impl super::Step for Stepper {
+        type Values = Values;
 
         #[inline(always)]
-        pub fn at(&self, tri: &Triangle, x: i32, y: i32) -> Values {
+        fn at(&self, tri: &Triangle, x: i32, y: i32) -> Values {
             Values(tri.edges.map(|e| e.at(x, y)))
         }
 
         #[inline(always)]
-        pub fn mask(&self, v: &Values) -> u32 {
+        fn mask(&self, v: &Values) -> u32 {
             fragment::coverage_biased(self.bias, &self.lanes(v))
         }
 
         #[inline(always)]
-        pub fn right(&self, v: &Values) -> Values {
+        fn right(&self, v: &Values) -> Values {
             Values(core::array::from_fn(|i| v.0[i] + 2 * self.offsets[i][1]))
         }
 
         #[inline(always)]
-        pub fn down(&self, v: &Values) -> Values {
+        fn down(&self, v: &Values) -> Values {
             Values(core::array::from_fn(|i| v.0[i] + 2 * self.offsets[i][2]))
         }
 
         #[inline(always)]
-        pub fn lanes(&self, v: &Values) -> Lanes {
+        fn lanes(&self, v: &Values) -> Lanes {
             core::array::from_fn(|i| self.offsets[i].map(|o| v.0[i] + o))
         }
 
         #[inline(always)]
-        pub fn floats(&self, v: &Values) -> LaneFloats {
+        fn floats(&self, v: &Values) -> LaneFloats {
             fragment::lane_floats(&self.lanes(v))
         }
     }
 }
 
 /// Whether every edge value of `tri` at the pixels in `bounds` (`[x0, y0, x1, y1]`,
-/// inclusive) fits in `i32`: affine functions take their extremes at the corners.
-#[cfg_attr(not(all(target_arch = "x86_64", target_feature = "sse2")), allow(dead_code))]
+/// inclusive), and the value less its fill-rule bias of −1, fits in `i32`: affine functions
+/// take their extremes at the corners. Such a walk can run on [`Stepper32`].
 #[inline(always)]
-fn fits_i32(tri: &Triangle, [x0, y0, x1, y1]: [i32; 4]) -> bool {
-    let fits = |v: i64| i32::try_from(v).is_ok();
+pub fn fits_i32(tri: &Triangle, [x0, y0, x1, y1]: [i32; 4]) -> bool {
+    let fits = |v: i64| v > i64::from(i32::MIN) && v <= i64::from(i32::MAX);
     tri.edges
         .iter()
         .all(|e| fits(e.at(x0, y0)) & fits(e.at(x1, y0)) & fits(e.at(x0, y1)) & fits(e.at(x1, y1)))
@@ -218,16 +318,36 @@ fn offsets(tri: &Triangle) -> [[i64; 4]; 3] {
     tri.edges.map(|e| [0, e.a(), e.b(), e.a() + e.b()])
 }
 
-pub use imp::{Stepper, Values};
+pub use imp::{Stepper, Stepper32, Values};
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::math::xorshift::XorShift32;
 
+    /// A walk of 3 × 2 quads from `(x, y)` with `step`: each quad's stepped values, floats and
+    /// mask are the definitions'.
+    fn check(step: &impl Step, tri: &Triangle, x: i32, y: i32, what: &str) {
+        let mut v = step.at(tri, x, y);
+        for k in 0..6 {
+            let (qx, qy) = (x + 2 * (k % 3), y + 2 * (k / 3));
+            let e = fragment::edges_at(tri, qx, qy);
+            assert_eq!(step.lanes(&v), e, "{what}, quad {k}");
+            let floats = fragment::lane_floats(&e).map(|l| l.map(f32::to_bits));
+            assert_eq!(step.floats(&v).map(|l| l.map(f32::to_bits)), floats, "{what}, quad {k}");
+            assert_eq!(step.mask(&v), fragment::coverage(tri, &e), "{what}, quad {k}");
+            v = if k == 2 {
+                step.down(&step.at(tri, x, y))
+            } else {
+                step.right(&v)
+            };
+        }
+    }
+
     /// Triangles of every size class, both orientations of every edge, and edge values up to
     /// the guard band's 2^58, some walks straddling `i32`'s range: the walk's stepped values,
-    /// masks and floats must be the definitions'.
+    /// masks and floats must be the definitions', with the wide and the plain stepper, and
+    /// with the narrow one wherever `fits_i32` lets the walk use it.
     #[test]
     fn stepped_quads_equal_the_definitions() {
         let mut rng = XorShift32(0x5eed_1234);
@@ -241,33 +361,17 @@ mod tests {
             let tri = Triangle::for_test([p(), p(), p()]);
             let (x, y) = ((rng.bits() % 64) as i32 * 2 - 64, (rng.bits() % 64) as i32 * 2 - 64);
             let bounds = [x, y, x + 5, y + 3];
-            narrow += fits_i32(&tri, bounds) as u32;
-            let (simd, plain) = (Stepper::new(&tri, bounds), portable::Stepper::new(&tri, bounds));
-            let (mut v, mut w) = (simd.at(&tri, x, y), plain.at(&tri, x, y));
-            for k in 0..6 {
-                let (qx, qy) = (x + 2 * (k % 3), y + 2 * (k / 3));
-                let e = fragment::edges_at(&tri, qx, qy);
-                assert_eq!(simd.lanes(&v), e, "case {case}, quad {k}");
-                assert_eq!(plain.lanes(&w), e, "case {case}, quad {k}");
-                let floats = fragment::lane_floats(&e).map(|l| l.map(f32::to_bits));
-                assert_eq!(
-                    simd.floats(&v).map(|l| l.map(f32::to_bits)),
-                    floats,
-                    "case {case}, quad {k}"
-                );
-                assert_eq!(
-                    plain.floats(&w).map(|l| l.map(f32::to_bits)),
-                    floats,
-                    "case {case}, quad {k}"
-                );
-                let want = fragment::coverage(&tri, &e);
-                assert_eq!(simd.mask(&v), want, "case {case}, quad {k}");
-                assert_eq!(plain.mask(&w), want, "case {case}, quad {k}");
-                (v, w) = if k == 2 {
-                    (simd.down(&simd.at(&tri, x, y)), plain.down(&plain.at(&tri, x, y)))
-                } else {
-                    (simd.right(&v), plain.right(&w))
-                };
+            check(&Stepper::new(&tri), &tri, x, y, &format!("case {case}, wide"));
+            check(
+                &portable::Stepper::new(&tri),
+                &tri,
+                x,
+                y,
+                &format!("case {case}, portable"),
+            );
+            if fits_i32(&tri, bounds) {
+                narrow += 1;
+                check(&Stepper32::new(&tri), &tri, x, y, &format!("case {case}, narrow"));
             }
         }
         assert!((1500..4500).contains(&narrow), "{narrow} narrow walks of 5000");

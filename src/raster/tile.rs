@@ -14,7 +14,7 @@ use super::bin::{Grid, TileRect};
 use super::fragment::{self, Fragment, LaneFloats, Quad, Target};
 use super::quad32;
 use super::setup::{Batch, Triangle};
-use super::step::Stepper;
+use super::step::{self, Step, Stepper, Stepper32};
 use super::target::{Buffers, DEPTH_CLEAR, resolve_row};
 use super::{Blend, MAX_VARYINGS, RasterConfig, Shader};
 use rayon::prelude::*;
@@ -326,9 +326,8 @@ fn shade_visible<S: Shader>(
 /// Walks the part of a triangle's bounding box inside `rect` in 2×2 quads, handing `sink` the
 /// top-left pixel, the edge values and the coverage mask of each quad that covers a pixel.
 ///
-/// Scalar `i64` on purpose: stepping the lanes as `i32` vectors (with a per-walk range check,
-/// and a fall-back for large triangles) measured no faster on this scene's ~8-pixel triangles,
-/// whose cost is in the per-triangle and per-row overhead, not in the additions.
+/// The lanes are stepped in SSE2 registers (`step`): four `i32` lanes per edge where the
+/// walk's values fit, which is most walks, two `i64` lanes otherwise.
 #[inline]
 fn walk(tri: &Triangle, rect: TileRect, sink: &mut impl Quads) {
     // Quads are aligned to even pixel coordinates everywhere, so tile origins (multiples of an
@@ -338,7 +337,17 @@ fn walk(tri: &Triangle, rect: TileRect, sink: &mut impl Quads) {
     let x1 = tri.x1.min(rect.x1 - 1);
     let y1 = tri.y1.min(rect.y1 - 1);
     // The lanes the walk reaches: up to one past the last quad's left column and top row.
-    let step = Stepper::new(tri, [x0, y0, (x1 & !1) + 1, (y1 & !1) + 1]);
+    // Most walks' lanes fit in `i32`, all four of an edge in one register.
+    if step::fits_i32(tri, [x0, y0, (x1 & !1) + 1, (y1 & !1) + 1]) {
+        walk_with(&Stepper32::new(tri), tri, rect, [x0, y0, x1, y1], sink);
+    } else {
+        walk_with(&Stepper::new(tri), tri, rect, [x0, y0, x1, y1], sink);
+    }
+}
+
+/// [`walk`] over the quads from `(x0, y0)` to `(x1, y1)` (inclusive) with `step`.
+#[inline(always)]
+fn walk_with(step: &impl Step, tri: &Triangle, rect: TileRect, [x0, y0, x1, y1]: [i32; 4], sink: &mut impl Quads) {
     let mut row = step.at(tri, x0, y0);
     let mut qy = y0;
     while qy <= y1 {
