@@ -10,6 +10,7 @@ use woven::fabric::model::Model;
 use woven::math::simd::Simd;
 use woven::mesh::Mesh;
 use woven::raster::fragment::Quad;
+use woven::raster::tile::BATCH;
 use woven::raster::{self, ClipVertex, Fragment, MAX_VARYINGS, RasterConfig, Shader};
 use woven::render::{RenderOptions, run};
 use woven::scene::Scene;
@@ -121,13 +122,14 @@ fn kernel<S: Shader<Vertex = woven::mesh::Vertex>>(c: &mut Criterion, name: &str
             black_box(acc)
         })
     });
-    // The deferred tiles' batches: 16 fragments of four quads per call.
+    // The deferred tiles' batches: `tile::BATCH` fragments of a quarter as many quads per call.
     c.bench_function(&format!("batch16k/{name}"), |b| {
         b.iter(|| {
             let mut acc = glam::Vec3::ZERO;
-            for q in quads.chunks_exact(4) {
-                let f: [Fragment<'_>; 16] = core::array::from_fn(|k| Fragment::new(&q[k / 4], k % 4, 0, 0, 0.5, true));
-                for c in shader.fragments(&f, 0xffff) {
+            for q in quads.chunks_exact(BATCH / 4) {
+                let f: [Fragment<'_>; BATCH] =
+                    core::array::from_fn(|k| Fragment::new(&q[k / 4], k % 4, 0, 0, 0.5, true));
+                for c in shader.fragments(&f, u32::MAX >> (32 - BATCH)) {
                     acc += c;
                 }
             }

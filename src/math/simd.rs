@@ -3,9 +3,9 @@
 //! The shaders' lanes are compiled twice: for the build's target (SSE2 on any x86-64) and, on
 //! x86-64, for AVX2, which `auto` picks when the CPU has it. The copies are few and large, one
 //! per batch of work, so that the choice is made once per batch and the build stays quick:
-//! the lit fabric modes' 16 pixels ([`crate::shade::fabric`]) and the two stages of the
+//! the lit fabric modes' batches of pixels ([`crate::shade::fabric`]) and the two stages of the
 //! model they call ([`crate::fabric::model::Model::points_in`]),
-//! Phong's 16 pixels and Gouraud's 8 vertices ([`crate::shade::blinn_phong`]), `pow`
+//! Phong's batches and Gouraud's 8 vertices ([`crate::shade::blinn_phong`]), `pow`
 //! ([`super::pow::pow_lanes_avx2`]), and the sRGB encoding of a run of pixels
 //! ([`crate::color::encode_slice`], whose table reads are gathers in AVX2; the rasterizer
 //! learns the set from [`crate::raster::Shader::isa`]). AVX2 holds eight lanes to SSE2's

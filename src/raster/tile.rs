@@ -139,7 +139,10 @@ const fn uncleared<S: Shader>() -> bool {
 /// by all six planes has at most nine vertices), far below 2^20.
 const TRI_BITS: u32 = 20;
 /// Visible pixels shaded together in the deferred pass (at most 32: the mask is a `u32`).
-const BATCH: usize = 16;
+/// 32 measured faster than 16 (phong 24.0 → 22.2 ms per frame at 1 thread, fabric 36.1 →
+/// 34.6): each batch's fixed costs (its uniforms splatted into lanes, the calls into the
+/// model and `pow`) are shared by twice the pixels.
+pub const BATCH: usize = 32;
 const _: () = assert!(BATCH >= 1 && BATCH <= 32);
 /// More batches than the ids can name (over 8M input triangles) are drawn forward.
 const MAX_BATCHES: usize = 1 << (32 - TRI_BITS - 1);

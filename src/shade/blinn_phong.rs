@@ -290,10 +290,11 @@ mod tests {
                 let one = shade(&u, &m, p[i], n[i], view[i]);
                 assert_eq!(lanes[i].to_array().map(f32::to_bits), one.to_array().map(f32::to_bits));
             }
-            // Phong's batch of 16 fragments (the deferred tiles' call) against one at a time,
+            // Phong's batch of fragments (the deferred tiles' call) against one at a time,
             // both faces, some lanes masked off.
+            const FRAGS: usize = crate::raster::tile::BATCH;
             let phong = Phong { u: u.clone(), m };
-            let quads: [Quad; 4] = core::array::from_fn(|q| {
+            let quads: [Quad; FRAGS / 4] = core::array::from_fn(|q| {
                 let mut quad = Quad {
                     vary: [[0.0; MAX_VARYINGS]; 4],
                 };
@@ -304,11 +305,11 @@ mod tests {
                 }
                 quad
             });
-            let frags: [Fragment<'_>; 16] =
+            let frags: [Fragment<'_>; FRAGS] =
                 core::array::from_fn(|i| Fragment::new(&quads[i / 4], i % 4, 0, 0, 0.5, (i + k) % 3 != 0));
-            let mask = if k % 4 == 0 { 0x5a5a } else { 0xffff };
+            let mask = (if k % 4 == 0 { 0x5a5a_5a5a } else { u32::MAX }) >> (32 - FRAGS);
             let batch = phong.fragments(&frags, mask);
-            for i in (0..16).filter(|i| mask & (1 << i) != 0) {
+            for i in (0..FRAGS).filter(|i| mask & (1 << i) != 0) {
                 let one = phong.fragment(&frags[i]);
                 assert_eq!(
                     batch[i].to_array().map(f32::to_bits),
