@@ -147,8 +147,10 @@ mod imp {
         pub fn new(tri: &Triangle) -> Stepper32 {
             let offsets = super::offsets(tri);
             let bias = tri.bias.map(i32::from);
-            // SAFETY: see the module comment. Where the lanes fit, so do the offsets between
-            // them and two of them (the steps), and wrapping is the arithmetic of the lanes.
+            // SAFETY: see the module comment. The offsets and steps are taken modulo 2^32 (a
+            // step of a one-quad-wide walk may not fit), and so is every sum below: wherever a
+            // lane's true value fits in `i32`, which `fits_i32` checked for every lane the walk
+            // reads, the wrapped sum is that value.
             unsafe {
                 Stepper32 {
                     lanes: core::array::from_fn(|i| {
