@@ -86,7 +86,8 @@ mod imp {
     pub use super::portable::{less, store};
 }
 
-/// The same lane by lane: what other targets run, and the reference of the tests.
+/// The same lane by lane (the store is `fragment::store_lanes`, the generic one): what other
+/// targets run, and the reference of the tests.
 #[cfg_attr(all(target_arch = "x86_64", target_feature = "sse2"), allow(dead_code))]
 mod portable {
     #[inline(always)]
@@ -99,14 +100,8 @@ mod portable {
         mask & pass
     }
 
-    #[inline(always)]
-    pub fn store<T: Copy>(buf: &mut [T], i: usize, stride: usize, mask: u32, value: [T; 4]) {
-        for (l, at) in [i, i + 1, i + stride, i + stride + 1].into_iter().enumerate() {
-            if mask & (1 << l) != 0 {
-                buf[at] = value[l];
-            }
-        }
-    }
+    #[cfg_attr(all(target_arch = "x86_64", target_feature = "sse2"), allow(unused_imports))]
+    pub use super::super::fragment::store_lanes as store;
 }
 
 #[cfg(test)]
