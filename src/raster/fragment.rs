@@ -163,7 +163,33 @@ pub fn bary_depth(tri: &Triangle, e: [f32; 3]) -> ([f32; 3], f32) {
 /// that holds it, the same bits (the edge values are the same integers).
 #[inline(always)]
 pub fn pixel_depth(tri: &Triangle, x: i32, y: i32) -> ([f32; 3], f32) {
-    bary_depth(tri, tri.edges.map(|e| e.at(x, y) as f32))
+    edges_depth(tri, pixel_edges(tri, x, y))
+}
+
+/// The three edge values at the centre of pixel `(x, y)`.
+#[inline(always)]
+pub fn pixel_edges(tri: &Triangle, x: i32, y: i32) -> [i64; 3] {
+    tri.edges.map(|e| e.at(x, y))
+}
+
+/// [`bary_depth`] of a pixel from its edge values as integers ([`pixel_edges`]).
+#[inline(always)]
+pub fn edges_depth(tri: &Triangle, e: [i64; 3]) -> ([f32; 3], f32) {
+    bary_depth(tri, e.map(|v| v as f32))
+}
+
+/// The edge values of the quad partners of pixel `(x, y)`, from its own (`e`): its row
+/// partner `(x ^ 1, y)` one step of `a` away, its column partner `(x, y ^ 1)` one step of
+/// `b`. Integer steps, so they are the values [`pixel_edges`] gives there, without its six
+/// multiplications.
+#[inline(always)]
+pub fn partner_edges(tri: &Triangle, e: [i64; 3], x: i32, y: i32) -> [[i64; 3]; 2] {
+    let (right, down) = (x & 1 == 0, y & 1 == 0);
+    let step = |i: usize, d: i64, forward: bool| if forward { e[i] + d } else { e[i] - d };
+    [
+        core::array::from_fn(|i| step(i, tri.edges[i].a(), right)),
+        core::array::from_fn(|i| step(i, tri.edges[i].b(), down)),
+    ]
 }
 
 /// Perspective-correct varyings (interpolate attr/w and 1/w, divide): every varying at the
@@ -299,4 +325,29 @@ pub fn shade_quad<S: Shader>(
         super::quad32::store(target.depth, i, stride, mask, z);
     }
     u64::from(mask.count_ones())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::xorshift::XorShift32;
+
+    /// The partners' edge values stepped from a pixel's own are `Edge::at` at the partners,
+    /// for pixels of both parities and triangles up to the guard band's extents.
+    #[test]
+    fn partner_edges_are_the_edges_at_the_partners() {
+        let mut rng = XorShift32(0x0da7_7e55);
+        for case in 0..4000 {
+            let scale = [4, 4096, 1 << 16, 1 << 27][case % 4];
+            let mut p = || {
+                let r = |rng: &mut XorShift32| (rng.bits() % (2 * scale as u32)) as i64 - scale;
+                [r(&mut rng), r(&mut rng)]
+            };
+            let tri = Triangle::for_test([p(), p(), p()]);
+            let (x, y) = ((rng.bits() % 4096) as i32 - 2048, (rng.bits() % 4096) as i32 - 2048);
+            let [row, column] = partner_edges(&tri, pixel_edges(&tri, x, y), x, y);
+            assert_eq!(row, pixel_edges(&tri, x ^ 1, y), "case {case}, row partner of ({x}, {y})");
+            assert_eq!(column, pixel_edges(&tri, x, y ^ 1), "case {case}, column partner of ({x}, {y})");
+        }
+    }
 }

@@ -74,6 +74,25 @@ impl Buffers {
     }
 }
 
+/// The pixels of a run of at most 32 depths that no triangle reached: bit `i` is set where
+/// `depth[i]` is still [`DEPTH_CLEAR`]. One comparison per depth folded into a mask, which
+/// LLVM does in vector registers, where a test per pixel was a load and a branch each: the
+/// resolve and the deferred shading pass skip the background a run at a time.
+#[inline(always)]
+pub fn cleared(depth: &[f32]) -> u32 {
+    debug_assert!(depth.len() <= 32);
+    let clear = |d: f32| u32::from(d == DEPTH_CLEAR);
+    let quads = depth.chunks_exact(4);
+    let (rest, whole) = (quads.remainder(), 4 * quads.len());
+    // Four at a time, each four a constant shift: LLVM makes one `movmskps` of each.
+    let m = quads.enumerate().fold(0, |m, (j, q)| {
+        m | (clear(q[0]) | clear(q[1]) << 1 | clear(q[2]) << 2 | clear(q[3]) << 3) << (4 * j)
+    });
+    rest.iter()
+        .enumerate()
+        .fold(m, |m, (i, &d)| m | clear(d) << (whole + i))
+}
+
 /// The 8-bit value of one pixel's accumulated colour under shader `S`.
 #[inline]
 pub fn resolve_pixel<S: Shader>(shader: &S, c: Vec3) -> [u8; 3] {
@@ -88,41 +107,46 @@ pub fn resolve_pixel<S: Shader>(shader: &S, c: Vec3) -> [u8; 3] {
     }
 }
 
-/// [`resolve_row`] of an sRGB shader: runs of pixels resolved into floats, encoded together
-/// ([`color::encode_slice`], eight channels at a time where the shader's [`Shader::isa`] has
-/// AVX2), then the unwritten pixels among them overwritten with the clear colour's bytes.
-/// Each byte is [`resolve_pixel`]'s: the same resolve and per-channel encoding.
-fn resolve_row_srgb<S: Shader>(shader: &S, src: &[Vec3], unwritten: Option<(&[f32], Vec3)>, dst: &mut [u8]) {
+/// [`resolve_row`] of an sRGB shader, in runs of 16 pixels. The row is resolved in place
+/// (nothing to do for the usual identity resolve) and read as its floats. A run that no
+/// triangle reached ([`cleared`]) takes the clear colour's 48 bytes in one copy; any other
+/// is encoded together ([`color::encode_slice`], eight channels at a time where the shader's
+/// [`Shader::isa`] has AVX2), then its unwritten pixels get the clear colour's bytes. Each
+/// byte is [`resolve_pixel`]'s: the same resolve and per-channel encoding.
+fn resolve_row_srgb<S: Shader>(shader: &S, src: &mut [Vec3], unwritten: Option<(&[f32], Vec3)>, dst: &mut [u8]) {
     const RUN: usize = 16;
     let isa = shader.isa();
-    let background = unwritten.map(|(_, clear)| resolve_pixel(shader, clear));
-    let mut flat = [0.0f32; 3 * RUN];
-    for (run, (src, dst)) in src.chunks(RUN).zip(dst.chunks_mut(3 * RUN)).enumerate() {
-        let depth = unwritten.map(|(depth, _)| &depth[run * RUN..run * RUN + src.len()]);
-        if let (Some(depth), Some(background)) = (depth, background) {
+    let background = unwritten.map(|(_, clear)| {
+        let px = resolve_pixel(shader, clear);
+        core::array::from_fn::<u8, { 3 * RUN }, _>(|i| px[i % 3])
+    });
+    for c in src.iter_mut() {
+        *c = shader.resolve(*c);
+    }
+    let flat: &[f32] = bytemuck::cast_slice(src);
+    for (run, (flat, dst)) in flat.chunks(3 * RUN).zip(dst.chunks_mut(3 * RUN)).enumerate() {
+        let mut fill = 0u32;
+        if let (Some((depth, _)), Some(background)) = (unwritten, &background) {
+            fill = cleared(&depth[run * RUN..run * RUN + flat.len() / 3]);
             // Most of a frame is background, in long runs: no need to encode those.
-            if depth.iter().all(|&d| d == DEPTH_CLEAR) {
-                for px in dst.chunks_exact_mut(3) {
-                    px.copy_from_slice(&background);
-                }
+            if fill == u32::MAX >> (32 - flat.len() / 3) {
+                dst.copy_from_slice(&background[..dst.len()]);
                 continue;
             }
         }
-        for (f, &c) in flat.chunks_exact_mut(3).zip(src) {
-            f.copy_from_slice(&shader.resolve(c).to_array());
-        }
-        color::encode_slice(isa, &flat[..3 * src.len()], dst);
-        if let (Some(depth), Some(background)) = (depth, background) {
-            for (px, &d) in dst.chunks_exact_mut(3).zip(depth) {
-                if d == DEPTH_CLEAR {
-                    px.copy_from_slice(&background);
-                }
+        color::encode_slice(isa, flat, dst);
+        if let Some(background) = &background {
+            while fill != 0 {
+                let i = 3 * fill.trailing_zeros() as usize;
+                dst[i..i + 3].copy_from_slice(&background[..3]);
+                fill &= fill - 1;
             }
         }
     }
 }
 
 /// Resolves a row of pixels into `dst` (3 bytes each), each the bytes of [`resolve_pixel`].
+/// The row's colours are scratch afterwards: sRGB shaders resolve them in place.
 ///
 /// With `unwritten = Some((depth, clear))` a pixel whose depth is still [`DEPTH_CLEAR`] is the
 /// clear colour whatever its colour entry holds: with a LESS test every written pixel has a
@@ -133,7 +157,7 @@ fn resolve_row_srgb<S: Shader>(shader: &S, src: &[Vec3], unwritten: Option<(&[f3
 /// equal, through a cache of the last encoded value keyed on the exact bits. On the lit
 /// surface that cache measured slower than encoding every pixel.
 #[inline]
-pub fn resolve_row<S: Shader>(shader: &S, src: &[Vec3], unwritten: Option<(&[f32], Vec3)>, dst: &mut [u8]) {
+pub fn resolve_row<S: Shader>(shader: &S, src: &mut [Vec3], unwritten: Option<(&[f32], Vec3)>, dst: &mut [u8]) {
     if S::ENCODING == Encoding::Srgb {
         return resolve_row_srgb(shader, src, unwritten, dst);
     }
@@ -142,7 +166,7 @@ pub fn resolve_row<S: Shader>(shader: &S, src: &[Vec3], unwritten: Option<(&[f32
         // The background comes in runs, the surface hardly ever repeats a colour (lit or
         // interpolated), so written pixels are encoded without looking for one.
         let background = resolve_pixel(shader, clear);
-        for ((out, &c), &d) in dst.zip(src).zip(depth) {
+        for ((out, &c), &d) in dst.zip(&*src).zip(depth) {
             let px = if d == DEPTH_CLEAR {
                 background
             } else {
@@ -154,12 +178,33 @@ pub fn resolve_row<S: Shader>(shader: &S, src: &[Vec3], unwritten: Option<(&[f32
     }
     let mut last_key = None;
     let mut last = [0u8; 3];
-    for (out, &c) in dst.zip(src) {
+    for (out, &c) in dst.zip(&*src) {
         let key = c.to_array().map(f32::to_bits);
         if last_key != Some(key) {
             last = resolve_pixel(shader, c);
             last_key = Some(key);
         }
         out.copy_from_slice(&last);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::xorshift::XorShift32;
+
+    /// Bit `i` of `cleared` is `depth[i] == DEPTH_CLEAR`, for every run length up to 32 and
+    /// depths that are cleared, finite, −∞, NaN or ±0, in random patterns.
+    #[test]
+    fn cleared_is_the_comparison_of_each_depth() {
+        let mut rng = XorShift32(0xc1ea_0001);
+        let values = [DEPTH_CLEAR, 0.5, 1.0, 0.0, -0.0, f32::NEG_INFINITY, f32::NAN, f32::MAX];
+        for len in 0..=32 {
+            for _ in 0..200 {
+                let depth: Vec<f32> = (0..len).map(|_| values[(rng.bits() % 8) as usize]).collect();
+                let want = (0..len).fold(0u32, |m, i| m | u32::from(depth[i] == DEPTH_CLEAR) << i);
+                assert_eq!(cleared(&depth), want, "{depth:?}");
+            }
+        }
     }
 }

@@ -15,7 +15,7 @@ use super::fragment::{self, Fragment, LaneFloats, Quad, Target};
 use super::quad32;
 use super::setup::{Batch, Triangle};
 use super::step::{self, Step, Stepper, Stepper32};
-use super::target::{Buffers, DEPTH_CLEAR, resolve_row};
+use super::target::{Buffers, cleared, resolve_row};
 use super::{Blend, MAX_VARYINGS, RasterConfig, Shader};
 use rayon::prelude::*;
 use std::sync::Mutex;
@@ -105,11 +105,12 @@ pub fn render<S: Shader>(
             let mut buf = scratch.worker();
             let shaded = render_tile(shader, batches, t, rect, &mut buf);
             let (w, stride) = (rect.width(), buf.stride);
+            let Buffers { color, depth, .. } = &mut *buf;
             for y in 0..rect.height() {
                 let row = y * stride..y * stride + w;
-                let unwritten = uncleared::<S>().then(|| (&buf.depth[row.clone()], shader.clear_color()));
+                let unwritten = uncleared::<S>().then(|| (&depth[row.clone()], shader.clear_color()));
                 // SAFETY: task `t` is the only one that draws tile `t`.
-                resolve_row(shader, &buf.color[row], unwritten, unsafe { canvas.row(rect, y) });
+                resolve_row(shader, &mut color[row], unwritten, unsafe { canvas.row(rect, y) });
             }
             shaded
         })
@@ -279,44 +280,50 @@ fn shade_visible<S: Shader>(
     };
     let mut n = 0;
     let mut shaded = 0;
+    const RUN: i32 = 32;
     for y in rect.y0..rect.y1 {
-        for x in rect.x0..rect.x1 {
-            let px = target.index(x, y);
-            // No triangle reached this pixel (its id was never written).
-            if target.depth[px] == DEPTH_CLEAR {
-                continue;
-            }
-            let id = ids[px];
-            let (b, i) = (
-                &batches[(id >> TRI_BITS) as usize],
-                (id & ((1 << TRI_BITS) - 1)) as usize,
-            );
-            let tri = &b.tris[i];
-            let lane = (x & 1) as usize | ((y & 1) as usize) << 1;
-            let vary = b.vary_of(i);
-            let (bary, depth) = fragment::pixel_depth(tri, x, y);
-            fragment::interpolate_lane::<S>(tri, vary, &bary, 0..S::VARYINGS, &mut quads[n].vary[lane]);
-            if !S::DERIVATIVES.is_empty() {
-                // `ddx` of this lane reads its row partner (`lane ^ 1`), `ddy` its column
-                // partner (`lane ^ 2`); the diagonal lane is read by neither.
-                for (partner, px, py) in [(lane ^ 1, x ^ 1, y), (lane ^ 2, x, y ^ 1)] {
-                    let (bary, _) = fragment::pixel_depth(tri, px, py);
-                    fragment::interpolate_lane::<S>(tri, vary, &bary, S::DERIVATIVES, &mut quads[n].vary[partner]);
+        for x0 in (rect.x0..rect.x1).step_by(RUN as usize) {
+            let (i0, w) = (target.index(x0, y), (rect.x1 - x0).min(RUN) as usize);
+            // The pixels some triangle reached, in order (the others' ids were never written).
+            let mut written = !cleared(&target.depth[i0..i0 + w]) & u32::MAX >> (32 - w);
+            while written != 0 {
+                let k = written.trailing_zeros();
+                written &= written - 1;
+                let (x, px) = (x0 + k as i32, i0 + k as usize);
+                let id = ids[px];
+                let (b, i) = (
+                    &batches[(id >> TRI_BITS) as usize],
+                    (id & ((1 << TRI_BITS) - 1)) as usize,
+                );
+                let tri = &b.tris[i];
+                let lane = (x & 1) as usize | ((y & 1) as usize) << 1;
+                let vary = b.vary_of(i);
+                let e = fragment::pixel_edges(tri, x, y);
+                let (bary, depth) = fragment::edges_depth(tri, e);
+                fragment::interpolate_lane::<S>(tri, vary, &bary, 0..S::VARYINGS, &mut quads[n].vary[lane]);
+                if !S::DERIVATIVES.is_empty() {
+                    // `ddx` of this lane reads its row partner (`lane ^ 1`), `ddy` its column
+                    // partner (`lane ^ 2`); the diagonal lane is read by neither.
+                    let [row, column] = fragment::partner_edges(tri, e, x, y);
+                    for (partner, e) in [(lane ^ 1, row), (lane ^ 2, column)] {
+                        let (bary, _) = fragment::edges_depth(tri, e);
+                        fragment::interpolate_lane::<S>(tri, vary, &bary, S::DERIVATIVES, &mut quads[n].vary[partner]);
+                    }
                 }
-            }
-            meta[n] = Pending {
-                px,
-                x,
-                y,
-                lane,
-                depth,
-                front: tri.front,
-            };
-            n += 1;
-            shaded += 1;
-            if n == BATCH {
-                flush(&quads, &meta, n, target.color);
-                n = 0;
+                meta[n] = Pending {
+                    px,
+                    x,
+                    y,
+                    lane,
+                    depth,
+                    front: tri.front,
+                };
+                n += 1;
+                shaded += 1;
+                if n == BATCH {
+                    flush(&quads, &meta, n, target.color);
+                    n = 0;
+                }
             }
         }
     }
