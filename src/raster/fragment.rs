@@ -346,8 +346,16 @@ mod tests {
             let tri = Triangle::for_test([p(), p(), p()]);
             let (x, y) = ((rng.bits() % 4096) as i32 - 2048, (rng.bits() % 4096) as i32 - 2048);
             let [row, column] = partner_edges(&tri, pixel_edges(&tri, x, y), x, y);
-            assert_eq!(row, pixel_edges(&tri, x ^ 1, y), "case {case}, row partner of ({x}, {y})");
-            assert_eq!(column, pixel_edges(&tri, x, y ^ 1), "case {case}, column partner of ({x}, {y})");
+            assert_eq!(
+                row,
+                pixel_edges(&tri, x ^ 1, y),
+                "case {case}, row partner of ({x}, {y})"
+            );
+            assert_eq!(
+                column,
+                pixel_edges(&tri, x, y ^ 1),
+                "case {case}, column partner of ({x}, {y})"
+            );
         }
     }
 }
