@@ -89,13 +89,56 @@ pub fn bin_into(tris: &[Triangle], cfg: &RasterConfig, bins: &mut Bins) {
         l.clear();
     }
     let lists = &mut bins.lists;
-    let t = cfg.tile as i32;
+    let tile = TileOf::new(cfg.tile);
     for (i, tri) in tris.iter().enumerate() {
-        for ty in tri.y0 / t..=tri.y1 / t {
-            for tx in tri.x0 / t..=tri.x1 / t {
-                lists[(ty as u32 * grid.tiles_x + tx as u32) as usize].push(i as u32);
+        for ty in tile.of(tri.y0)..=tile.of(tri.y1) {
+            for tx in tile.of(tri.x0)..=tile.of(tri.x1) {
+                lists[(ty * grid.tiles_x + tx) as usize].push(i as u32);
             }
         }
     }
     bins.grid = grid;
+}
+
+/// `p / tile` for pixel coordinates `p` in `0..2^16` (frames are at most
+/// [`super::MAX_SIDE`] = 2^14 wide), as a multiplication: the four divisions per triangle
+/// were a tenth of the binning's time. With `m = ⌊2^32 / tile⌋ + 1 = 2^32 / tile + δ`
+/// (`0 < δ ≤ 1`), `p·m / 2^32 = p / tile + p·δ / 2^32`, and the error, below `2^-16`, is less
+/// than the distance `1 / tile ≥ 2^-12` from `p / tile` up to the next integer whenever
+/// `p / tile` is not one itself: the floor is exact.
+#[derive(Clone, Copy)]
+struct TileOf {
+    m: u64,
+}
+
+impl TileOf {
+    fn new(tile: u32) -> TileOf {
+        debug_assert!((1..=1 << 16).contains(&tile));
+        TileOf {
+            m: (1u64 << 32) / u64::from(tile) + 1,
+        }
+    }
+
+    #[inline(always)]
+    fn of(self, p: i32) -> u32 {
+        debug_assert!((0..1 << 16).contains(&p));
+        ((p as u64 * self.m) >> 32) as u32
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The multiplication is the division for every coordinate below 2^16, with every seventh
+    /// side from 8 to 4096 (odd and even: the bound does not need an even side) and the ends.
+    #[test]
+    fn tile_of_is_the_division() {
+        for tile in (8..=4096).step_by(7).chain([8, 64, 4096, 4095]) {
+            let of = TileOf::new(tile);
+            for p in 0..1 << 16 {
+                assert_eq!(of.of(p), p as u32 / tile, "{p} / {tile}");
+            }
+        }
+    }
 }
