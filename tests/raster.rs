@@ -4,6 +4,7 @@
 
 use glam::{Vec3, Vec4};
 use proptest::prelude::*;
+use woven::math::simd::Isa;
 use woven::raster::{self, Blend, ClipVertex, Cull, Encoding, Fragment, RasterConfig, Shader};
 
 /// A vertex at pixel position (x, y) with one varying.
@@ -86,6 +87,35 @@ impl<const D: bool> Shader for Nearest<D> {
     }
     fn clear_color(&self) -> Vec3 {
         Vec3::ZERO
+    }
+}
+
+/// [`Nearest`] drawn deferred in a chosen instruction set, with a depth that varies across
+/// each triangle (a hash of the vertex), so that the visibility pass's interpolated depths
+/// decide which triangle each pixel shows.
+struct Sloped {
+    count: Count,
+    isa: Isa,
+}
+
+impl Shader for Sloped {
+    type Vertex = Px;
+    const VARYINGS: usize = 1;
+    const DEFERRED: bool = true;
+    const ENCODING: Encoding = Encoding::Direct;
+    fn vertex(&self, v: &Px) -> ClipVertex {
+        let mut c = self.count.vertex(v);
+        c.pos.z = ((v.x * 0.123 + v.y * 0.077 + v.id * 0.31).fract() - 0.5) * 1.6;
+        c
+    }
+    fn fragment(&self, f: &Fragment<'_>) -> Vec3 {
+        Vec3::new(f.get(0) / 255.0, 0.0, 0.0)
+    }
+    fn clear_color(&self) -> Vec3 {
+        Vec3::ZERO
+    }
+    fn isa(&self) -> Isa {
+        self.isa
     }
 }
 
@@ -325,6 +355,51 @@ fn odd_frame_sizes_keep_the_depth_test_of_the_oracle() {
         let (deferred, _) = raster::draw(&Nearest::<true>(count()), &v, &tris, &cfg(w, h, tile));
         assert_eq!(forward, reference, "forward, tile {tile}");
         assert_eq!(deferred, reference, "deferred, tile {tile}");
+    }
+}
+
+/// Overlapping triangles of every size at random depths, some reaching far past the frame
+/// (walks whose edge values need `i64`): the visibility pass in AVX2 4×2 blocks, where the CPU
+/// has AVX2, and in quads give the oracle's image, at an odd frame size and every tile size.
+#[test]
+fn visibility_blocks_and_quads_agree_with_the_oracle() {
+    let (w, h) = (53, 45);
+    let mut seed = 0x2545_f491_u32;
+    let mut next = |range: f32| {
+        seed ^= seed << 13;
+        seed ^= seed >> 17;
+        seed ^= seed << 5;
+        (seed as f32 / u32::MAX as f32) * range
+    };
+    let mut v = Vec::new();
+    for t in 0..80 {
+        let id = (t + 1) as f32;
+        let reach = [3.0, 12.0, 40.0, 3000.0][t % 4];
+        let (cx, cy) = (next(w as f32), next(h as f32));
+        for _ in 0..3 {
+            v.push(pid(
+                snap(cx + next(2.0 * reach) - reach),
+                snap(cy + next(2.0 * reach) - reach),
+                id,
+            ));
+        }
+    }
+    let tris: Vec<[u32; 3]> = (0..80).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
+    let shader = |isa| Sloped {
+        count: Count {
+            w: w as f32,
+            h: h as f32,
+        },
+        isa,
+    };
+    let (reference, _) = raster::naive::draw(&shader(Isa::BASELINE), &v, &tris, &cfg(w, h, 8));
+    let shown: std::collections::BTreeSet<u8> = reference.pixels().map(|p| p.0[0]).collect();
+    assert!(shown.len() > 30, "{} ids show", shown.len());
+    for isa in [Isa::BASELINE, Isa::detect()] {
+        for tile in [8, 10, 16, 34, 64] {
+            let (img, _) = raster::draw(&shader(isa), &v, &tris, &cfg(w, h, tile));
+            assert!(img == reference, "{}, tile {tile}", isa.name());
+        }
     }
 }
 

@@ -149,8 +149,8 @@ mod tests {
             }
         }
         // lit fabric lanes and the model's two stages, Phong's fragments, Gouraud's vertices,
-        // pow, the sRGB encoder.
-        assert_eq!(copies, 7);
+        // pow, the sRGB encoder, the visibility pass's blocks.
+        assert_eq!(copies, 8);
     }
 
     #[test]

@@ -6,6 +6,7 @@
 //!          → fixed-point triangle setup         setup.rs  } fused, one chunk of triangles
 //!          → binning into tiles                 bin.rs    } per task, in parallel
 //!          → tiles in parallel, 2×2 quads       tile.rs   (naive.rs: the oracle, one bbox loop)
+//!            (deferred: visibility in 4×2 blocks  block.rs)
 //!          → depth test, interpolation, shade   fragment.rs
 //!          → resolve to 8-bit                   target.rs
 //! ```
@@ -23,6 +24,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod bin;
+pub mod block;
 pub mod clip;
 pub mod fragment;
 pub mod naive;

@@ -13,8 +13,10 @@ pub const DEPTH_CLEAR: f32 = f32::INFINITY;
 /// major with [`Buffers::stride`]. Both sides are padded to even, so that every 2×2 quad at
 /// even coordinates inside the window has its four pixels in the buffers, however an odd frame
 /// edge cuts it: a quad's depths are read and written as four lanes with no per-lane branch
-/// (`fragment::depth_pass`). The padding is never covered (the coverage mask excludes pixels
-/// outside the frame) and never resolved.
+/// (`fragment::depth_pass`). Rows have two more pixels, so that a 4×2 block of the
+/// visibility pass (`block`) starting at any even column of the window reads and writes its
+/// rows as 16 bytes. The padding is never covered (the coverage masks exclude pixels outside
+/// the window) and never resolved.
 pub struct Buffers {
     pub color: Vec<Vec3>,
     pub depth: Vec<f32>,
@@ -22,7 +24,7 @@ pub struct Buffers {
     /// it is written with the depth, so it holds an id exactly where the depth is no longer
     /// [`DEPTH_CLEAR`].
     pub ids: Vec<u32>,
-    /// Pixels from one row to the next: the window's width, rounded up to even.
+    /// Pixels from one row to the next: the window's width, rounded up to even, plus two.
     pub stride: usize,
 }
 
@@ -44,7 +46,7 @@ impl Buffers {
     /// `color` false the colours are left as they are (the caller resolves unwritten pixels
     /// from the depth, see [`resolve_row`]); with `ids` there are ids to hold too.
     pub fn reset(&mut self, width: usize, height: usize, clear: Vec3, color: bool, ids: bool) {
-        self.stride = width.next_multiple_of(2);
+        self.stride = width.next_multiple_of(2) + 2;
         let pixels = self.stride * height.next_multiple_of(2);
         if self.color.len() < pixels {
             self.color.resize(pixels, clear);

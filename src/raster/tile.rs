@@ -11,12 +11,14 @@
 //! is the same for any thread count and any (even) tile size.
 
 use super::bin::{Grid, TileRect};
+use super::block;
 use super::fragment::{self, Fragment, LaneFloats, Quad, Target};
 use super::quad32;
 use super::setup::{Batch, Triangle};
 use super::step::{self, Step, Stepper, Stepper32};
 use super::target::{Buffers, cleared, resolve_row};
 use super::{Blend, MAX_VARYINGS, RasterConfig, Shader};
+use crate::math::simd::Isa;
 use rayon::prelude::*;
 use std::sync::Mutex;
 
@@ -161,7 +163,7 @@ fn render_tile<S: Shader>(shader: &S, batches: &[Batch], t: usize, rect: TileRec
     );
     let (mut target, ids) = buf.target(rect.x0, rect.y0);
     if defer {
-        visibility(batches, t, rect, &mut target, ids);
+        visibility(shader.isa(), batches, t, rect, &mut target, ids);
         return shade_visible(shader, batches, rect, &mut target, ids);
     }
     let mut sink = Forward {
@@ -220,14 +222,16 @@ impl Quads for Visible<'_, '_> {
 }
 
 /// The visibility pass: the forward path's LESS depth test, recording which triangle passed
-/// last at each pixel instead of shading it.
-fn visibility(batches: &[Batch], t: usize, rect: TileRect, target: &mut Target<'_>, ids: &mut [u32]) {
-    let mut sink = Visible { target, ids, id: 0 };
+/// last at each pixel instead of shading it. Walks in 4×2 blocks where they can run
+/// ([`block`]: with AVX2), in quads otherwise: the same depths and ids either way.
+fn visibility(isa: Isa, batches: &[Batch], t: usize, rect: TileRect, target: &mut Target<'_>, ids: &mut [u32]) {
     for (bi, b) in batches.iter().enumerate() {
         for &i in &b.bins.lists[t] {
             debug_assert!(i < 1 << TRI_BITS);
-            sink.id = (bi as u32) << TRI_BITS | i;
-            walk(&b.tris[i as usize], rect, &mut sink);
+            let (tri, id) = (&b.tris[i as usize], (bi as u32) << TRI_BITS | i);
+            if !block::visible(isa, tri, rect, target, ids, id) {
+                walk(tri, rect, &mut Visible { target, ids, id });
+            }
         }
     }
 }
