@@ -1,4 +1,5 @@
-//! Criterion benches: whole frames per mode, each mode's shading kernel over a fixed batch of
+//! Criterion benches: whole frames per mode (in AVX2 where the CPU has it, and in the baseline
+//! instruction set), each mode's shading kernel over a fixed batch of
 //! fragments, the raster-only frame, and the stages before shading (vertex, clip + setup,
 //! binning), so that any change shows its cost. `woven bench` is the product-level benchmark
 //! (Table 1); these are for looking at one piece.
@@ -7,7 +8,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use woven::bench::Unshaded;
 use woven::fabric::model::Model;
-use woven::math::simd::Simd;
+use woven::math::simd::{Isa, Simd};
 use woven::mesh::Mesh;
 use woven::raster::fragment::Quad;
 use woven::raster::tile::BATCH;
@@ -69,7 +70,39 @@ fn frames(c: &mut Criterion) {
         &mesh,
         &cfg,
     );
-    frame(c, "frame/raster-only", &Unshaded { u }, &mesh, &cfg);
+    frame(c, "frame/raster-only", &Unshaded { u: u.clone() }, &mesh, &cfg);
+    // The same frames in the baseline instruction set: what the AVX2 paths (the shading
+    // lanes, the visibility pass's 4×2 blocks, the sRGB encoder) gain, frame for frame.
+    let base = Uniforms {
+        isa: Isa::BASELINE,
+        ..u
+    };
+    frame(
+        c,
+        "frame-baseline/gouraud",
+        &Gouraud { u: base.clone(), m },
+        &mesh,
+        &cfg,
+    );
+    frame(c, "frame-baseline/phong", &Phong { u: base.clone(), m }, &mesh, &cfg);
+    let model = Model::new(&s.fabric);
+    frame(
+        c,
+        "frame-baseline/aniso",
+        &FabricShader::<ANISO> {
+            u: base.clone(),
+            model: model.clone(),
+        },
+        &mesh,
+        &cfg,
+    );
+    frame(
+        c,
+        "frame-baseline/fabric",
+        &FabricShader::<FULL> { u: base, model },
+        &mesh,
+        &cfg,
+    );
 }
 
 /// 4096 quads of varyings taken from real vertices of the mesh (interpolated halfway between
