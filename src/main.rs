@@ -90,7 +90,8 @@ struct BenchArgs {
     /// Instead of Table 1: how the cost grows with the work.
     #[arg(long, value_enum)]
     sweep: Option<Sweep>,
-    /// Instruction set of the shading lanes (`auto`: AVX2 where the CPU has it).
+    /// Instruction set of the SIMD paths: the shading lanes, the visibility pass, the sRGB
+    /// encoder (`auto`: AVX2 where the CPU has it).
     #[arg(long, value_enum, default_value_t = Simd::Auto)]
     simd: Simd,
 }
@@ -193,7 +194,8 @@ struct RenderArgs {
     /// Use the naive reference rasterizer (slow; the same bits).
     #[arg(long)]
     naive: bool,
-    /// Instruction set of the shading lanes. The image does not depend on it.
+    /// Instruction set of the SIMD paths (the shading lanes, the visibility pass, the sRGB
+    /// encoder). The image does not depend on it.
     #[arg(long, value_enum, default_value_t = Simd::Auto)]
     simd: Simd,
     /// Print the effective scene as TOML and exit without rendering.

@@ -23,7 +23,7 @@ pub struct RenderOptions {
     pub tile: u32,
     /// Use the naive reference rasterizer instead of the tiled one.
     pub naive: bool,
-    /// The instruction set of the shading lanes.
+    /// The instruction set of the SIMD paths (shading lanes, visibility pass, sRGB encoder).
     pub simd: Simd,
 }
 
