@@ -159,20 +159,15 @@ pub fn bary_depth(tri: &Triangle, e: [f32; 3]) -> ([f32; 3], f32) {
     (b, b[0] * tri.z[0] + b[1] * tri.z[1] + b[2] * tri.z[2])
 }
 
-/// [`bary_depth`] of pixel `(x, y)`: lane `(x & 1) + 2·(y & 1)` of [`lane_depths`] of the quad
-/// that holds it, the same bits (the edge values are the same integers).
-#[inline(always)]
-pub fn pixel_depth(tri: &Triangle, x: i32, y: i32) -> ([f32; 3], f32) {
-    edges_depth(tri, pixel_edges(tri, x, y))
-}
-
 /// The three edge values at the centre of pixel `(x, y)`.
 #[inline(always)]
 pub fn pixel_edges(tri: &Triangle, x: i32, y: i32) -> [i64; 3] {
     tri.edges.map(|e| e.at(x, y))
 }
 
-/// [`bary_depth`] of a pixel from its edge values as integers ([`pixel_edges`]).
+/// [`bary_depth`] of a pixel from its edge values as integers ([`pixel_edges`]): for pixel
+/// `(x, y)`, lane `(x & 1) + 2·(y & 1)` of [`lane_depths`] of the quad that holds it, the same
+/// bits (the edge values are the same integers).
 #[inline(always)]
 pub fn edges_depth(tri: &Triangle, e: [i64; 3]) -> ([f32; 3], f32) {
     bary_depth(tri, e.map(|v| v as f32))
