@@ -101,8 +101,9 @@ pub fn bin_into(tris: &[Triangle], cfg: &RasterConfig, bins: &mut Bins) {
 }
 
 /// `p / tile` for pixel coordinates `p` in `0..2^16` (frames are at most
-/// [`super::MAX_SIDE`] = 2^14 wide), as a multiplication: the four divisions per triangle
-/// were a tenth of the binning's time. With `m = ⌊2^32 / tile⌋ + 1 = 2^32 / tile + δ`
+/// [`super::MAX_SIDE`] = 2^14 wide), as a multiplication: the four divisions per triangle (a
+/// 32-bit `idiv` each) measured 0.1–0.2 ms of a frame's 2.6 ms of clip + setup + bin at one
+/// thread. With `m = ⌊2^32 / tile⌋ + 1 = 2^32 / tile + δ`
 /// (`0 < δ ≤ 1`), `p·m / 2^32 = p / tile + p·δ / 2^32`, and the error, below `2^-16`, is less
 /// than the distance `1 / tile ≥ 2^-12` from `p / tile` up to the next integer whenever
 /// `p / tile` is not one itself: the floor is exact.

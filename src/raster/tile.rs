@@ -284,50 +284,42 @@ fn shade_visible<S: Shader>(
     };
     let mut n = 0;
     let mut shaded = 0;
-    const RUN: i32 = 32;
     for y in rect.y0..rect.y1 {
-        for x0 in (rect.x0..rect.x1).step_by(RUN as usize) {
-            let (i0, w) = (target.index(x0, y), (rect.x1 - x0).min(RUN) as usize);
-            // The pixels some triangle reached, in order (the others' ids were never written).
-            let mut written = !cleared(&target.depth[i0..i0 + w]) & u32::MAX >> (32 - w);
-            while written != 0 {
-                let k = written.trailing_zeros();
-                written &= written - 1;
-                let (x, px) = (x0 + k as i32, i0 + k as usize);
-                let id = ids[px];
-                let (b, i) = (
-                    &batches[(id >> TRI_BITS) as usize],
-                    (id & ((1 << TRI_BITS) - 1)) as usize,
-                );
-                let tri = &b.tris[i];
-                let lane = (x & 1) as usize | ((y & 1) as usize) << 1;
-                let vary = b.vary_of(i);
-                let e = fragment::pixel_edges(tri, x, y);
-                let (bary, depth) = fragment::edges_depth(tri, e);
-                fragment::interpolate_lane::<S>(tri, vary, &bary, 0..S::VARYINGS, &mut quads[n].vary[lane]);
-                if !S::DERIVATIVES.is_empty() {
-                    // `ddx` of this lane reads its row partner (`lane ^ 1`), `ddy` its column
-                    // partner (`lane ^ 2`); the diagonal lane is read by neither.
-                    let [row, column] = fragment::partner_edges(tri, e, x, y);
-                    for (partner, e) in [(lane ^ 1, row), (lane ^ 2, column)] {
-                        let (bary, _) = fragment::edges_depth(tri, e);
-                        fragment::interpolate_lane::<S>(tri, vary, &bary, S::DERIVATIVES, &mut quads[n].vary[partner]);
-                    }
+        let start = target.index(rect.x0, y);
+        for (x, px) in written(&target.depth[start..start + rect.width()], rect.x0, start) {
+            let id = ids[px];
+            let (b, i) = (
+                &batches[(id >> TRI_BITS) as usize],
+                (id & ((1 << TRI_BITS) - 1)) as usize,
+            );
+            let tri = &b.tris[i];
+            let lane = (x & 1) as usize | ((y & 1) as usize) << 1;
+            let vary = b.vary_of(i);
+            let e = fragment::pixel_edges(tri, x, y);
+            let (bary, depth) = fragment::edges_depth(tri, e);
+            fragment::interpolate_lane::<S>(tri, vary, &bary, 0..S::VARYINGS, &mut quads[n].vary[lane]);
+            if !S::DERIVATIVES.is_empty() {
+                // `ddx` of this lane reads its row partner (`lane ^ 1`), `ddy` its column
+                // partner (`lane ^ 2`); the diagonal lane is read by neither.
+                let [row, column] = fragment::partner_edges(tri, e, x, y);
+                for (partner, e) in [(lane ^ 1, row), (lane ^ 2, column)] {
+                    let (bary, _) = fragment::edges_depth(tri, e);
+                    fragment::interpolate_lane::<S>(tri, vary, &bary, S::DERIVATIVES, &mut quads[n].vary[partner]);
                 }
-                meta[n] = Pending {
-                    px,
-                    x,
-                    y,
-                    lane,
-                    depth,
-                    front: tri.front,
-                };
-                n += 1;
-                shaded += 1;
-                if n == BATCH {
-                    flush(&quads, &meta, n, target.color);
-                    n = 0;
-                }
+            }
+            meta[n] = Pending {
+                px,
+                x,
+                y,
+                lane,
+                depth,
+                front: tri.front,
+            };
+            n += 1;
+            shaded += 1;
+            if n == BATCH {
+                flush(&quads, &meta, n, target.color);
+                n = 0;
             }
         }
     }
@@ -335,6 +327,24 @@ fn shade_visible<S: Shader>(
         flush(&quads, &meta, n, target.color);
     }
     shaded
+}
+
+/// The pixels of a row that some triangle reached (the others' ids were never written), left
+/// to right, as their column and their index in the tile's buffers: `depth` is the row, whose
+/// first pixel is column `x0` at index `start`. Found 32 at a time by a mask of their depths
+/// ([`cleared`]).
+#[inline(always)]
+fn written(depth: &[f32], x0: i32, start: usize) -> impl Iterator<Item = (i32, usize)> {
+    depth.chunks(32).enumerate().flat_map(move |(run, depth)| {
+        let mut mask = !cleared(depth) & u32::MAX >> (32 - depth.len());
+        core::iter::from_fn(move || {
+            (mask != 0).then(|| {
+                let k = 32 * run + mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                (x0 + k as i32, start + k)
+            })
+        })
+    })
 }
 
 /// Walks the part of a triangle's bounding box inside `rect` in 2×2 quads, handing `sink` the
