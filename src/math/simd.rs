@@ -1,4 +1,5 @@
-//! Which instruction set the shading lanes run in (`--simd`).
+//! Which instruction set the SIMD paths run in (`--simd`): the shading lanes and two pieces
+//! of the rasterizer.
 //!
 //! The shaders' lanes are compiled twice: for the build's target (SSE2 on any x86-64) and, on
 //! x86-64, for AVX2, which `auto` picks when the CPU has it. The copies are few and large, one
@@ -7,9 +8,11 @@
 //! model they call ([`crate::fabric::model::Model::points_in`]),
 //! Phong's batches and Gouraud's 8 vertices ([`crate::shade::blinn_phong`]), `pow`
 //! ([`super::pow::pow_lanes_avx2`]), and the sRGB encoding of a run of pixels
-//! ([`crate::color::encode_slice`], whose table reads are gathers in AVX2; the rasterizer
-//! learns the set from [`crate::raster::Shader::isa`]). AVX2 holds eight lanes to SSE2's
-//! four, with the blends and the 32-bit integer lanes that the weave and the noise want.
+//! ([`crate::color::encode_slice`], whose table reads are gathers in AVX2), and the
+//! visibility pass's walk in 4×2 blocks ([`crate::raster::block`]), one call per triangle;
+//! the rasterizer learns the set from [`crate::raster::Shader::isa`]. AVX2 holds eight lanes
+//! to SSE2's four, with the blends and the 32-bit integer lanes that the weave and the noise
+//! want.
 //!
 //! The image is the same in each, bit for bit. Rust neither fuses nor reorders floating-point
 //! operations: no `a·b + c` becomes an FMA unless the source says `mul_add`, which woven never
@@ -19,8 +22,9 @@
 //! this machine has, and the fabric shader's lane tests run in each.
 //!
 //! Not here, measured on this project's Zen 4: AVX-512 (slower than AVX2 there, which splits
-//! 512-bit operations in two), and an AVX2 copy of the rasterizer's own tile stage (no faster;
-//! its integer edge steps and scattered depth tests are not wider for it).
+//! 512-bit operations in two), an AVX2 copy of the rasterizer's whole tile stage (no faster;
+//! its integer edge steps and scattered depth tests are not wider for it), and the forward
+//! tiles' walk in the visibility pass's AVX2 blocks (slower: Gouraud +0.9 ms a frame).
 
 /// The target features of every AVX2 copy: x86-64-v3 without FMA. `#[target_feature]` takes
 /// only a literal, so each copy spells this out; a test holds them to it.

@@ -116,8 +116,9 @@ pub trait Shader: Sync {
     /// The colour buffer's initial value.
     fn clear_color(&self) -> Vec3;
     /// The instruction set the rasterizer may use for this shader's frames besides the
-    /// baseline (today the sRGB resolve, [`crate::color::encode_slice`]): the one the shader
-    /// was made for, so that `--simd baseline` runs the baseline end to end.
+    /// baseline (today the visibility pass's 4×2 blocks, [`block`], and the sRGB resolve,
+    /// [`crate::color::encode_slice`]): the one the shader was made for, so that
+    /// `--simd baseline` runs the baseline end to end.
     #[inline]
     fn isa(&self) -> crate::math::simd::Isa {
         crate::math::simd::Isa::BASELINE
