@@ -1,6 +1,6 @@
 //! Criterion benches: whole frames per mode (in AVX2 where the CPU has it, and in the baseline
 //! instruction set), each mode's shading kernel over a fixed batch of
-//! fragments, the raster-only frame, and the stages before shading (vertex, clip + setup,
+//! fragments (and of pixels in lanes, as the deferred tiles hand them over), the raster-only frame, and the stages before shading (vertex, clip + setup,
 //! binning), so that any change shows its cost. `woven bench` is the product-level benchmark
 //! (Table 1); these are for looking at one piece.
 
@@ -12,7 +12,7 @@ use woven::math::simd::{Isa, Simd};
 use woven::mesh::Mesh;
 use woven::raster::fragment::Quad;
 use woven::raster::tile::BATCH;
-use woven::raster::{self, ClipVertex, Fragment, MAX_VARYINGS, RasterConfig, Shader};
+use woven::raster::{self, ClipVertex, Fragment, MAX_VARYINGS, Pixels, RasterConfig, Shader};
 use woven::render::{RenderOptions, run};
 use woven::scene::Scene;
 use woven::shade::Uniforms;
@@ -149,6 +149,35 @@ fn kernel<S: Shader<Vertex = woven::mesh::Vertex>>(c: &mut Criterion, name: &str
             for q in &quads {
                 let f: [Fragment<'_>; 4] = core::array::from_fn(|l| Fragment::new(q, l, 0, 0, 0.5, true));
                 for c in shader.fragments(&f, 0b1111) {
+                    acc += c;
+                }
+            }
+            black_box(acc)
+        })
+    });
+    // The deferred tiles' batches as they now come, in lanes (`Shader::pixels`): the same
+    // pixels as `batch16k`, each with its quad partners' values.
+    let batches: Vec<Pixels<BATCH>> = quads
+        .chunks_exact(BATCH / 4)
+        .map(|q| {
+            let mut p = Pixels::new();
+            for i in 0..BATCH {
+                let (quad, l) = (&q[i / 4], i % 4);
+                for k in 0..MAX_VARYINGS {
+                    p.vary[k][i] = quad.vary[l][k];
+                    p.row[k][i] = quad.vary[l ^ 1][k];
+                    p.column[k][i] = quad.vary[l ^ 2][k];
+                }
+                (p.x[i], p.y[i], p.depth[i]) = ((l & 1) as i32, (l >> 1) as i32, 0.5);
+            }
+            p
+        })
+        .collect();
+    c.bench_function(&format!("pixels16k/{name}"), |b| {
+        b.iter(|| {
+            let mut acc = glam::Vec3::ZERO;
+            for p in &batches {
+                for c in shader.pixels(p, u32::MAX >> (32 - BATCH)) {
                     acc += c;
                 }
             }

@@ -77,6 +77,114 @@ impl<'a> Fragment<'a> {
     }
 }
 
+/// A batch of visible pixels in lanes (structure of arrays): what the deferred tiles hand
+/// [`Shader::pixels`]. Lane `i` is pixel `(x[i], y[i])`: every varying, and for the varyings
+/// the shader differentiates ([`Shader::DERIVATIVES`]) their values at its quad's row partner
+/// `(x ^ 1, y)` and column partner `(x, y ^ 1)`, each interpolated exactly as the forward path
+/// interpolates that lane of the quad. So a shader reads a varying of all the lanes as one
+/// array, where a batch of [`Fragment`]s is one quad per pixel read a float at a time.
+pub struct Pixels<const N: usize> {
+    /// `vary[k][i]`: varying `k` at pixel `i`.
+    pub vary: [[f32; N]; MAX_VARYINGS],
+    /// `row[k][i]`, `column[k][i]`: derivative varying `k` at pixel `i`'s row and column
+    /// partners (only the slots of [`Shader::DERIVATIVES`] are kept).
+    pub row: [[f32; N]; MAX_VARYINGS],
+    pub column: [[f32; N]; MAX_VARYINGS],
+    pub x: [i32; N],
+    pub y: [i32; N],
+    /// Screen-space depth `z/w`.
+    pub depth: [f32; N],
+    /// Whether each pixel's triangle faces the viewer.
+    pub front: [bool; N],
+}
+
+impl<const N: usize> Pixels<N> {
+    /// A batch of zeros, to be filled.
+    pub fn new() -> Pixels<N> {
+        Pixels {
+            vary: [[0.0; N]; MAX_VARYINGS],
+            row: [[0.0; N]; MAX_VARYINGS],
+            column: [[0.0; N]; MAX_VARYINGS],
+            x: [0; N],
+            y: [0; N],
+            depth: [0.0; N],
+            front: [true; N],
+        }
+    }
+
+    /// Varying `k` at every pixel.
+    #[inline(always)]
+    pub fn get(&self, k: usize) -> &[f32; N] {
+        &self.vary[k]
+    }
+
+    /// `∂/∂x` of derivative varying `k` at every pixel: [`Fragment::ddx`]'s difference, the
+    /// right pixel of the quad row less the left one.
+    #[inline(always)]
+    pub fn ddx(&self, k: usize) -> [f32; N] {
+        let (me, other) = (&self.vary[k], &self.row[k]);
+        core::array::from_fn(|i| {
+            if self.x[i] & 1 == 0 {
+                other[i] - me[i]
+            } else {
+                me[i] - other[i]
+            }
+        })
+    }
+
+    /// `∂/∂y` of derivative varying `k` at every pixel: [`Fragment::ddy`]'s difference.
+    #[inline(always)]
+    pub fn ddy(&self, k: usize) -> [f32; N] {
+        let (me, other) = (&self.vary[k], &self.column[k]);
+        core::array::from_fn(|i| {
+            if self.y[i] & 1 == 0 {
+                other[i] - me[i]
+            } else {
+                me[i] - other[i]
+            }
+        })
+    }
+
+    /// The lane of pixel `i` in its quad.
+    #[inline(always)]
+    pub fn lane(&self, i: usize) -> usize {
+        (self.x[i] & 1) as usize | ((self.y[i] & 1) as usize) << 1
+    }
+
+    /// Pixel `i` as its quad, its own lane with every varying and its partners with the
+    /// derivative varyings `derivatives`: what [`Shader::pixels`]' default hands
+    /// [`Shader::fragments`]. The other slots are zero.
+    pub fn quad(&self, i: usize, derivatives: core::ops::Range<usize>) -> Quad {
+        let lane = self.lane(i);
+        let mut q = Quad {
+            vary: [[0.0; MAX_VARYINGS]; 4],
+        };
+        for k in 0..MAX_VARYINGS {
+            q.vary[lane][k] = self.vary[k][i];
+        }
+        for k in derivatives {
+            q.vary[lane ^ 1][k] = self.row[k][i];
+            q.vary[lane ^ 2][k] = self.column[k][i];
+        }
+        q
+    }
+}
+
+/// [`Shader::pixels`]' default: each pixel of `p` as its quad ([`Pixels::quad`]), the batch
+/// shaded through [`Shader::fragments`], so the same bits as the batches of fragments.
+pub fn pixels_as_fragments<S: Shader + ?Sized, const N: usize>(shader: &S, p: &Pixels<N>, mask: u32) -> [Vec3; N] {
+    let quads: [Quad; N] = core::array::from_fn(|i| p.quad(i, S::DERIVATIVES));
+    let frags: [Fragment<'_>; N] =
+        core::array::from_fn(|i| Fragment::new(&quads[i], p.lane(i), p.x[i], p.y[i], p.depth[i], p.front[i]));
+    shader.fragments(&frags, mask)
+}
+
+impl<const N: usize> Default for Pixels<N> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 /// The pixels a quad may write: a window of the frame, row-major with `stride`, whose top-left
 /// pixel is `(x0, y0)`. A tile is one window; the naive oracle's whole frame is another. Made
 /// by `target::Buffers::target`, whose padding to even sides puts all four pixels of every
@@ -326,6 +434,47 @@ pub fn shade_quad<S: Shader>(
 mod tests {
     use super::*;
     use crate::math::xorshift::XorShift32;
+
+    /// A pixel's lane of a [`Pixels`] batch, built from its quad, reads as its [`Fragment`]
+    /// does: the same varyings and the same bits of `ddx` and `ddy`, for every lane of random
+    /// quads; and [`Pixels::quad`] gives a quad whose fragment reads the same again.
+    #[test]
+    fn pixels_read_as_their_fragments() {
+        let mut rng = XorShift32(0x9e37_79b9);
+        let mut value = || f32::from_bits(rng.bits() & 0xbfff_ffff);
+        for case in 0..500 {
+            let quad = Quad {
+                vary: core::array::from_fn(|_| core::array::from_fn(|_| value())),
+            };
+            let mut p = Pixels::<4>::new();
+            let (qx, qy) = (2 * (case % 7) - 6, 2 * (case / 7) - 40);
+            for l in 0..4 {
+                for k in 0..MAX_VARYINGS {
+                    p.vary[k][l] = quad.vary[l][k];
+                    p.row[k][l] = quad.vary[l ^ 1][k];
+                    p.column[k][l] = quad.vary[l ^ 2][k];
+                }
+                (p.x[l], p.y[l]) = (qx + LANE_DX[l], qy + LANE_DY[l]);
+                assert_eq!(p.lane(l), l);
+            }
+            for l in 0..4 {
+                let f = Fragment::new(&quad, l, p.x[l], p.y[l], 0.5, true);
+                let q = p.quad(l, 0..MAX_VARYINGS);
+                let g = Fragment::new(&q, l, p.x[l], p.y[l], 0.5, true);
+                for k in 0..MAX_VARYINGS {
+                    let bits = |v: f32| v.to_bits();
+                    assert_eq!(bits(p.get(k)[l]), bits(f.get(k)), "case {case}, lane {l}, varying {k}");
+                    assert_eq!(bits(p.ddx(k)[l]), bits(f.ddx(k)), "case {case}, lane {l}, ddx {k}");
+                    assert_eq!(bits(p.ddy(k)[l]), bits(f.ddy(k)), "case {case}, lane {l}, ddy {k}");
+                    assert_eq!(
+                        [g.get(k), g.ddx(k), g.ddy(k)].map(bits),
+                        [f.get(k), f.ddx(k), f.ddy(k)].map(bits),
+                        "case {case}, lane {l}, varying {k} through Pixels::quad"
+                    );
+                }
+            }
+        }
+    }
 
     /// The partners' edge values stepped from a pixel's own are `Edge::at` at the partners,
     /// for pixels of both parities and triangles up to the guard band's extents.

@@ -35,7 +35,7 @@ pub mod target;
 pub mod tile;
 pub mod vertex;
 
-pub use fragment::Fragment;
+pub use fragment::{Fragment, Pixels};
 pub use vertex::ClipVertex;
 
 use glam::Vec3;
@@ -100,9 +100,9 @@ pub trait Shader: Sync {
     /// Colour of one covered pixel. Called only for pixels that pass the depth test.
     fn fragment(&self, f: &Fragment<'_>) -> Vec3;
     /// Colours of the fragments `f[i]` with bit `i` set in `mask` (the others are ignored):
-    /// what the rasterizer calls, with the four lanes of a quad or, in deferred tiles, a batch
-    /// of visible pixels. A shader may override it to evaluate them together (in SIMD lanes);
-    /// each must then equal [`Shader::fragment`] bit for bit.
+    /// what forward tiles and the oracle call with the four lanes of a quad (deferred tiles
+    /// call [`Shader::pixels`]). A shader may override it to evaluate them together (in SIMD
+    /// lanes); each must then equal [`Shader::fragment`] bit for bit.
     #[inline]
     fn fragments<const N: usize>(&self, f: &[Fragment<'_>; N], mask: u32) -> [Vec3; N] {
         core::array::from_fn(|l| {
@@ -112,6 +112,13 @@ pub trait Shader: Sync {
                 Vec3::ZERO
             }
         })
+    }
+    /// Colours of a deferred tile's batch of visible pixels in lanes ([`Pixels`]; bit `i` of
+    /// `mask` set for the pixels to shade): what the deferred tiles call. The default shades
+    /// each pixel as its quad through [`Shader::fragments`]; a shader with SIMD lanes may
+    /// read the lanes directly instead, each lane equal to [`Shader::fragment`] bit for bit.
+    fn pixels<const N: usize>(&self, p: &Pixels<N>, mask: u32) -> [Vec3; N] {
+        fragment::pixels_as_fragments(self, p, mask)
     }
     /// The colour buffer's initial value.
     fn clear_color(&self) -> Vec3;

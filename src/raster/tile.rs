@@ -12,7 +12,7 @@
 
 use super::bin::{Grid, TileRect};
 use super::block;
-use super::fragment::{self, Fragment, LaneFloats, Quad, Target};
+use super::fragment::{self, LaneFloats, Pixels, Target};
 use super::quad32;
 use super::setup::{Batch, Triangle};
 use super::step::{self, Step, Stepper, Stepper32};
@@ -237,9 +237,10 @@ fn visibility(isa: Isa, batches: &[Batch], t: usize, rect: TileRect, target: &mu
 }
 
 /// The shading pass: every visible pixel once, in batches of [`BATCH`] for
-/// [`Shader::fragments`]. Each pixel brings its own quad: its lane with every varying and,
-/// if the shader takes derivatives, its row and column partners with the derivative varyings,
-/// each lane interpolated from its triangle exactly as the forward path interpolates it.
+/// [`Shader::pixels`]. Each pixel brings its lane of the batch ([`Pixels`]): every varying
+/// and, if the shader takes derivatives, the derivative varyings at its row and column
+/// partners, each interpolated from its triangle exactly as the forward path interpolates that
+/// lane of the quad.
 fn shade_visible<S: Shader>(
     shader: &S,
     batches: &[Batch],
@@ -247,39 +248,23 @@ fn shade_visible<S: Shader>(
     target: &mut Target<'_>,
     ids: &[u32],
 ) -> u64 {
-    struct Pending {
-        px: usize,
-        x: i32,
-        y: i32,
-        lane: usize,
-        depth: f32,
-        front: bool,
-    }
-    let mut quads: [Quad; BATCH] = core::array::from_fn(|_| Quad {
-        vary: [[0.0; MAX_VARYINGS]; 4],
-    });
-    let mut meta: [Pending; BATCH] = core::array::from_fn(|_| Pending {
-        px: 0,
-        x: 0,
-        y: 0,
-        lane: 0,
-        depth: 0.0,
-        front: true,
-    });
-    let flush = |quads: &[Quad; BATCH], meta: &[Pending; BATCH], n: usize, color: &mut [glam::Vec3]| {
-        let frags: [Fragment<'_>; BATCH] = core::array::from_fn(|k| {
-            Fragment::new(
-                &quads[k],
-                meta[k].lane,
-                meta[k].x,
-                meta[k].y,
-                meta[k].depth,
-                meta[k].front,
-            )
-        });
-        let c = shader.fragments(&frags, u32::MAX >> (32 - n));
+    let mut lanes = Pixels::<BATCH>::new();
+    // Each pixel's index in the tile's colour buffer.
+    let mut at = [0usize; BATCH];
+    // Each pixel's own varyings as a row, written whole by the interpolation and turned into
+    // the batch's lanes at the flush, where the compiler transposes them with shuffles.
+    let mut rows = [[0.0f32; MAX_VARYINGS]; BATCH];
+    let flush = |lanes: &mut Pixels<BATCH>,
+                 rows: &[[f32; MAX_VARYINGS]; BATCH],
+                 at: &[usize; BATCH],
+                 n: usize,
+                 color: &mut [glam::Vec3]| {
+        for k in 0..S::VARYINGS {
+            lanes.vary[k] = core::array::from_fn(|i| rows[i][k]);
+        }
+        let c = shader.pixels(lanes, u32::MAX >> (32 - n));
         for k in 0..n {
-            color[meta[k].px] = c[k];
+            color[at[k]] = c[k];
         }
     };
     let mut n = 0;
@@ -293,38 +278,34 @@ fn shade_visible<S: Shader>(
                 (id & ((1 << TRI_BITS) - 1)) as usize,
             );
             let tri = &b.tris[i];
-            let lane = (x & 1) as usize | ((y & 1) as usize) << 1;
             let vary = b.vary_of(i);
             let e = fragment::pixel_edges(tri, x, y);
             let (bary, depth) = fragment::edges_depth(tri, e);
-            fragment::interpolate_lane::<S>(tri, vary, &bary, 0..S::VARYINGS, &mut quads[n].vary[lane]);
+            fragment::interpolate_lane::<S>(tri, vary, &bary, 0..S::VARYINGS, &mut rows[n]);
             if !S::DERIVATIVES.is_empty() {
-                // `ddx` of this lane reads its row partner (`lane ^ 1`), `ddy` its column
-                // partner (`lane ^ 2`); the diagonal lane is read by neither.
+                // `ddx` reads the row partner, `ddy` the column partner; the diagonal neither.
                 let [row, column] = fragment::partner_edges(tri, e, x, y);
-                for (partner, e) in [(lane ^ 1, row), (lane ^ 2, column)] {
+                for (side, e) in [(&mut lanes.row, row), (&mut lanes.column, column)] {
                     let (bary, _) = fragment::edges_depth(tri, e);
-                    fragment::interpolate_lane::<S>(tri, vary, &bary, S::DERIVATIVES, &mut quads[n].vary[partner]);
+                    let mut partner = [0.0; MAX_VARYINGS];
+                    fragment::interpolate_lane::<S>(tri, vary, &bary, S::DERIVATIVES, &mut partner);
+                    for k in S::DERIVATIVES {
+                        side[k][n] = partner[k];
+                    }
                 }
             }
-            meta[n] = Pending {
-                px,
-                x,
-                y,
-                lane,
-                depth,
-                front: tri.front,
-            };
+            (lanes.x[n], lanes.y[n], lanes.depth[n], lanes.front[n]) = (x, y, depth, tri.front);
+            at[n] = px;
             n += 1;
             shaded += 1;
             if n == BATCH {
-                flush(&quads, &meta, n, target.color);
+                flush(&mut lanes, &rows, &at, n, target.color);
                 n = 0;
             }
         }
     }
     if n > 0 {
-        flush(&quads, &meta, n, target.color);
+        flush(&mut lanes, &rows, &at, n, target.color);
     }
     shaded
 }

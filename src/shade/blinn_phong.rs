@@ -11,7 +11,7 @@ use crate::math::lanes::{V3, each, select};
 use crate::math::simd::Isa;
 use crate::mesh::Vertex;
 use crate::raster::vertex::BATCH;
-use crate::raster::{ClipVertex, Fragment, Shader};
+use crate::raster::{ClipVertex, Fragment, Pixels, Shader};
 use crate::scene::Material;
 use glam::Vec3;
 
@@ -201,12 +201,25 @@ impl Shader for Phong {
     /// [`Uniforms::isa`].
     #[inline]
     fn fragments<const N: usize>(&self, f: &[Fragment<'_>; N], mask: u32) -> [Vec3; N] {
-        #[cfg(target_arch = "x86_64")]
-        if self.u.isa.avx2() {
-            // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
-            return unsafe { self.fragments_avx2(f, mask) };
-        }
-        self.fragments_in::<N, false>(f, mask)
+        let inputs = || {
+            (
+                V3::from_vecs(f.each_ref().map(|f| f.vec3(0))),
+                V3::from_vecs(f.each_ref().map(|f| f.vec3(3))),
+                f.each_ref().map(|f| f.front),
+            )
+        };
+        self.lanes(inputs, mask)
+    }
+
+    /// A deferred batch in the same call, its varyings read as whole lanes.
+    #[inline]
+    fn pixels<const N: usize>(&self, p: &Pixels<N>, mask: u32) -> [Vec3; N] {
+        let v3 = |k: usize| V3 {
+            x: *p.get(k),
+            y: *p.get(k + 1),
+            z: *p.get(k + 2),
+        };
+        self.lanes(|| (v3(0), v3(3), p.front), mask)
     }
 
     fn clear_color(&self) -> Vec3 {
@@ -217,21 +230,36 @@ impl Shader for Phong {
     }
 }
 
+/// A batch's inputs: position, normal and facing, in lanes.
+type Inputs<const N: usize> = (V3<N>, V3<N>, [bool; N]);
+
 impl Phong {
-    /// [`Shader::fragments`] compiled for AVX2 (`math::simd`).
+    /// The lanes of a batch whose inputs `inputs` gathers (from fragments or from
+    /// [`Pixels`]), in the instruction set of [`Uniforms::isa`]. The gathering is inlined into
+    /// the set's copy.
+    #[inline(always)]
+    fn lanes<const N: usize>(&self, inputs: impl FnOnce() -> Inputs<N>, mask: u32) -> [Vec3; N] {
+        #[cfg(target_arch = "x86_64")]
+        if self.u.isa.avx2() {
+            // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
+            return unsafe { self.lanes_avx2(inputs, mask) };
+        }
+        self.lanes_in::<N, false>(inputs(), mask)
+    }
+
+    /// [`Self::lanes`] compiled for AVX2 (`math::simd`).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-    fn fragments_avx2<const N: usize>(&self, f: &[Fragment<'_>; N], mask: u32) -> [Vec3; N] {
-        self.fragments_in::<N, true>(f, mask)
+    fn lanes_avx2<const N: usize>(&self, inputs: impl FnOnce() -> Inputs<N>, mask: u32) -> [Vec3; N] {
+        self.lanes_in::<N, true>(inputs(), mask)
     }
 
     #[inline(always)]
-    fn fragments_in<const N: usize, const AVX2: bool>(&self, f: &[Fragment<'_>; N], mask: u32) -> [Vec3; N] {
+    fn lanes_in<const N: usize, const AVX2: bool>(&self, (p, n, front): Inputs<N>, mask: u32) -> [Vec3; N] {
         // `Shader::fragment`'s inputs in lanes: `V3` is glam's arithmetic, operation for
         // operation, and a normalised normal is finite, so negating it is scaling by −1.
-        let p = V3::from_vecs(f.each_ref().map(|f| f.vec3(0)));
-        let n = V3::from_vecs(f.each_ref().map(|f| f.vec3(3))).normalize_or_zero();
-        let n = V3::select(f.each_ref().map(|f| !f.front), n.scale([-1.0; N]), n);
+        let n = n.normalize_or_zero();
+        let n = V3::select(front.map(|f| !f), n.scale([-1.0; N]), n);
         let v = (V3::splat(self.u.eye) - p).normalize_or_zero();
         shade_lanes_in::<N, AVX2>(
             &self.u,

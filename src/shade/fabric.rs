@@ -12,7 +12,7 @@ use crate::fabric::{Yarn, filter, noise};
 use crate::math::lanes::{V3, each};
 use crate::math::simd::Isa;
 use crate::mesh::Vertex;
-use crate::raster::{ClipVertex, Encoding, Fragment, Shader};
+use crate::raster::{ClipVertex, Encoding, Fragment, Pixels, Shader};
 use glam::Vec3;
 
 pub const ANISO: u8 = 0;
@@ -87,53 +87,105 @@ impl<const LOOK: u8> FabricShader<LOOK> {
     }
 }
 
+/// What the lit lanes read of `L` pixels: [`Shader::fragment`]'s inputs, in lanes.
+struct Inputs<const L: usize> {
+    u: [f32; L],
+    v: [f32; L],
+    /// `∂u/∂x, ∂v/∂x, ∂u/∂y, ∂v/∂y`: the footprint's derivatives.
+    duv: [[f32; L]; 4],
+    normal: V3<L>,
+    tangent: V3<L>,
+    /// The tangent's `w`: the bitangent's sign.
+    handedness: [f32; L],
+    position: V3<L>,
+    front: [bool; L],
+}
+
+impl<const L: usize> Inputs<L> {
+    /// From a batch of fragments: each one's varyings, a float at a time.
+    #[inline(always)]
+    fn of_fragments(f: &[Fragment<'_>; L]) -> Inputs<L> {
+        Inputs {
+            u: each(|i| f[i].get(UV)),
+            v: each(|i| f[i].get(UV + 1)),
+            duv: [
+                each(|i| f[i].ddx(UV)),
+                each(|i| f[i].ddx(UV + 1)),
+                each(|i| f[i].ddy(UV)),
+                each(|i| f[i].ddy(UV + 1)),
+            ],
+            normal: V3::from_vecs(each(|i| f[i].vec3(N))),
+            tangent: V3::from_vecs(each(|i| f[i].vec3(T))),
+            handedness: each(|i| f[i].get(T + 3)),
+            position: V3::from_vecs(each(|i| f[i].vec3(P))),
+            front: each(|i| f[i].front),
+        }
+    }
+
+    /// From a deferred batch: each varying's lanes as they are.
+    #[inline(always)]
+    fn of_pixels(p: &Pixels<L>) -> Inputs<L> {
+        let v3 = |k: usize| V3 {
+            x: *p.get(k),
+            y: *p.get(k + 1),
+            z: *p.get(k + 2),
+        };
+        Inputs {
+            u: *p.get(UV),
+            v: *p.get(UV + 1),
+            duv: [p.ddx(UV), p.ddx(UV + 1), p.ddy(UV), p.ddy(UV + 1)],
+            normal: v3(N),
+            tangent: v3(T),
+            handedness: *p.get(T + 3),
+            position: v3(P),
+            front: p.front,
+        }
+    }
+}
+
 impl<const LOOK: u8> FabricShader<LOOK> {
-    /// [`Self::lit`] of [`Self::point`] for `L` fragments at once (`L` lanes: `N` is the
-    /// normal's varying slot): the frame, the model
-    /// ([`crate::fabric::lanes`]) and the lights in lanes, each lane equal to
-    /// [`Shader::fragment`] bit for bit, in the instruction set of [`Uniforms::isa`].
-    #[inline]
-    fn lit_lanes<const L: usize>(&self, f: &[Fragment<'_>; L], mask: u32) -> [Vec3; L] {
+    /// [`Self::lit`] of [`Self::point`] for `L` pixels at once, whose inputs `inputs` gathers
+    /// (from fragments or from [`Pixels`]): the frame, the model ([`crate::fabric::lanes`]) and
+    /// the lights in lanes, each lane equal to [`Shader::fragment`] bit for bit, in the
+    /// instruction set of [`Uniforms::isa`]. The gathering is inlined into the set's copy.
+    #[inline(always)]
+    fn lit_lanes<const L: usize>(&self, inputs: impl FnOnce() -> Inputs<L>, mask: u32) -> [Vec3; L] {
         #[cfg(target_arch = "x86_64")]
         if self.u.isa.avx2() {
             // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
-            return unsafe { self.lit_lanes_avx2(f, mask) };
+            return unsafe { self.lit_lanes_avx2(inputs, mask) };
         }
-        self.lit_lanes_in(f, mask)
+        self.lit_lanes_in(inputs(), mask)
     }
 
     /// [`Self::lit_lanes`] compiled for AVX2 (`math::simd`: x86-64-v3 without FMA).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-    fn lit_lanes_avx2<const L: usize>(&self, f: &[Fragment<'_>; L], mask: u32) -> [Vec3; L] {
-        self.lit_lanes_in(f, mask)
+    fn lit_lanes_avx2<const L: usize>(&self, inputs: impl FnOnce() -> Inputs<L>, mask: u32) -> [Vec3; L] {
+        self.lit_lanes_in(inputs(), mask)
     }
 
     /// [`Self::lit_lanes`]'s body, inlined into each instruction set's copy; the model's two
     /// stages are calls of their own in the same set ([`Model::points_in`]).
     #[inline(always)]
-    fn lit_lanes_in<const L: usize>(&self, f: &[Fragment<'_>; L], mask: u32) -> [Vec3; L] {
+    fn lit_lanes_in<const L: usize>(&self, f: Inputs<L>, mask: u32) -> [Vec3; L] {
         let g = &self.model.grid;
-        let u = each(|i| f[i].get(UV));
-        let v = each(|i| f[i].get(UV + 1));
-        let cells = each(|i| {
-            let f = &f[i];
-            filter::cells_per_pixel(f.ddx(UV), f.ddx(UV + 1), f.ddy(UV), f.ddy(UV + 1), g.ends, g.picks)
-        });
-        let pt = self.model.points_in(self.u.isa, u, v, cells, Self::FULL_MODEL);
+        let [dudx, dvdx, dudy, dvdy] = f.duv;
+        let cells = each(|i| filter::cells_per_pixel(dudx[i], dvdx[i], dudy[i], dvdy[i], g.ends, g.picks));
+        let pt = self.model.points_in(self.u.isa, f.u, f.v, cells, Self::FULL_MODEL);
 
         // Frame::at
-        let geo = V3::from_vecs(each(|i| f[i].vec3(N))).normalize_or_zero();
+        let geo = f.normal.normalize_or_zero();
         let n = geo.normalize_or_zero();
-        let back = each(|i| !f[i].front);
+        let back = each(|i| !f.front[i]);
         let n = V3::select(back, n.scale([-1.0; L]), n);
-        let t4 = V3::from_vecs(each(|i| f[i].vec3(T)));
+        let t4 = f.tangent;
         let t = (t4 - geo.scale(geo.dot(t4))).normalize_or_zero();
         let b = geo
             .cross(t)
-            .scale(each(|i| if f[i].get(T + 3) < 0.0 { -1.0 } else { 1.0 }));
+            .scale(each(|i| if f.handedness[i] < 0.0 { -1.0 } else { 1.0 }));
 
-        let pos = V3::from_vecs(each(|i| f[i].vec3(P)));
+        let pos = f.position;
         let k2 = local((V3::splat(self.u.eye) - pos).normalize_or_zero(), [t, b, n]);
         let mut c = V3::splat(self.u.ambient) * pt.color.scale(pt.ao);
         for l in &self.u.lights {
@@ -214,7 +266,7 @@ impl<const LOOK: u8> Shader for FabricShader<LOOK> {
     #[inline]
     fn fragments<const L: usize>(&self, f: &[Fragment<'_>; L], mask: u32) -> [Vec3; L] {
         if LOOK == ANISO || LOOK == FULL {
-            self.lit_lanes(f, mask)
+            self.lit_lanes(|| Inputs::of_fragments(f), mask)
         } else {
             core::array::from_fn(|l| {
                 if mask & (1 << l) != 0 {
@@ -223,6 +275,17 @@ impl<const LOOK: u8> Shader for FabricShader<LOOK> {
                     Vec3::ZERO
                 }
             })
+        }
+    }
+
+    /// The lit looks read a deferred batch's lanes as they are; the debug views take the
+    /// default, one fragment at a time.
+    #[inline]
+    fn pixels<const L: usize>(&self, p: &Pixels<L>, mask: u32) -> [Vec3; L] {
+        if LOOK == ANISO || LOOK == FULL {
+            self.lit_lanes(|| Inputs::of_pixels(p), mask)
+        } else {
+            crate::raster::fragment::pixels_as_fragments(self, p, mask)
         }
     }
 
