@@ -122,27 +122,14 @@ impl<const N: usize> Pixels<N> {
     /// right pixel of the quad row less the left one.
     #[inline(always)]
     pub fn ddx(&self, k: usize) -> [f32; N] {
-        let (me, other) = (&self.vary[k], &self.row[k]);
-        core::array::from_fn(|i| {
-            if self.x[i] & 1 == 0 {
-                other[i] - me[i]
-            } else {
-                me[i] - other[i]
-            }
-        })
+        odd_less_even(&self.vary[k], &self.row[k], &self.x)
     }
 
-    /// `∂/∂y` of derivative varying `k` at every pixel: [`Fragment::ddy`]'s difference.
+    /// `∂/∂y` of derivative varying `k` at every pixel: [`Fragment::ddy`]'s difference, the
+    /// bottom pixel of the quad column less the top one.
     #[inline(always)]
     pub fn ddy(&self, k: usize) -> [f32; N] {
-        let (me, other) = (&self.vary[k], &self.column[k]);
-        core::array::from_fn(|i| {
-            if self.y[i] & 1 == 0 {
-                other[i] - me[i]
-            } else {
-                me[i] - other[i]
-            }
-        })
+        odd_less_even(&self.vary[k], &self.column[k], &self.y)
     }
 
     /// The lane of pixel `i` in its quad.
@@ -168,6 +155,19 @@ impl<const N: usize> Pixels<N> {
         }
         q
     }
+}
+
+/// Per pixel, the value at the odd coordinate (`at`) of a quad pair less the one at the even:
+/// `partner − own` where the pixel's own coordinate is even, `own − partner` where it is odd.
+#[inline(always)]
+fn odd_less_even<const N: usize>(own: &[f32; N], partner: &[f32; N], at: &[i32; N]) -> [f32; N] {
+    core::array::from_fn(|i| {
+        if at[i] & 1 == 0 {
+            partner[i] - own[i]
+        } else {
+            own[i] - partner[i]
+        }
+    })
 }
 
 /// [`Shader::pixels`]' default: each pixel of `p` as its quad ([`Pixels::quad`]), the batch
