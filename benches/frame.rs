@@ -1,8 +1,8 @@
 //! Criterion benches: whole frames per mode (in AVX2 where the CPU has it, and in the baseline
-//! instruction set), each mode's shading kernel over a fixed batch of
-//! fragments (and of pixels in lanes, as the deferred tiles hand them over), the raster-only frame, and the stages before shading (vertex, clip + setup,
-//! binning), so that any change shows its cost. `woven bench` is the product-level benchmark
-//! (Table 1); these are for looking at one piece.
+//! instruction set), each mode's shading kernel over a fixed batch of fragments (and of pixels
+//! in lanes, as the deferred tiles hand them over), the raster-only frame, and the stages
+//! before shading (vertex, clip + setup, binning), so that any change shows its cost.
+//! `woven bench` is the product-level benchmark (Table 1); these are for looking at one piece.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -162,13 +162,8 @@ fn kernel<S: Shader<Vertex = woven::mesh::Vertex>>(c: &mut Criterion, name: &str
         .map(|q| {
             let mut p = Pixels::new();
             for i in 0..BATCH {
-                let (quad, l) = (&q[i / 4], i % 4);
-                for k in 0..MAX_VARYINGS {
-                    p.vary[k][i] = quad.vary[l][k];
-                    p.row[k][i] = quad.vary[l ^ 1][k];
-                    p.column[k][i] = quad.vary[l ^ 2][k];
-                }
-                (p.x[i], p.y[i], p.depth[i]) = ((l & 1) as i32, (l >> 1) as i32, 0.5);
+                let l = i % 4;
+                p.set_lane(i, &q[i / 4], l, ((l & 1) as i32, (l >> 1) as i32), 0.5, true);
             }
             p
         })

@@ -100,6 +100,12 @@ impl<const N: usize> V3<N> {
     pub fn from_vecs(v: [Vec3; N]) -> Self {
         V3::new(each(|i| v[i].x), each(|i| v[i].y), each(|i| v[i].z))
     }
+    /// Slots `k`, `k + 1`, `k + 2` of per-slot lanes (a vector varying of a deferred batch,
+    /// `raster::Pixels::vary`).
+    #[inline(always)]
+    pub fn from_slots(slots: &[[f32; N]], k: usize) -> Self {
+        V3::new(slots[k], slots[k + 1], slots[k + 2])
+    }
     #[inline(always)]
     pub fn lane(&self, i: usize) -> Vec3 {
         Vec3::new(self.x[i], self.y[i], self.z[i])

@@ -138,6 +138,18 @@ impl<const N: usize> Pixels<N> {
         (self.x[i] & 1) as usize | ((self.y[i] & 1) as usize) << 1
     }
 
+    /// Sets pixel `i` to lane `lane` of `quad` at `(x, y)`: its varyings, and every slot at
+    /// its row and column partners (`lane ^ 1`, `lane ^ 2`), as the shading pass would have
+    /// interpolated them. For batches made outside a tile (tests, benches).
+    pub fn set_lane(&mut self, i: usize, quad: &Quad, lane: usize, (x, y): (i32, i32), depth: f32, front: bool) {
+        for k in 0..MAX_VARYINGS {
+            self.vary[k][i] = quad.vary[lane][k];
+            self.row[k][i] = quad.vary[lane ^ 1][k];
+            self.column[k][i] = quad.vary[lane ^ 2][k];
+        }
+        (self.x[i], self.y[i], self.depth[i], self.front[i]) = (x, y, depth, front);
+    }
+
     /// Pixel `i` as its quad, its own lane with every varying and its partners with the
     /// derivative varyings `derivatives`: what [`Shader::pixels`]' default hands
     /// [`Shader::fragments`]. The other slots are zero.
@@ -449,12 +461,7 @@ mod tests {
             let mut p = Pixels::<4>::new();
             let (qx, qy) = (2 * (case % 7) - 6, 2 * (case / 7) - 40);
             for l in 0..4 {
-                for k in 0..MAX_VARYINGS {
-                    p.vary[k][l] = quad.vary[l][k];
-                    p.row[k][l] = quad.vary[l ^ 1][k];
-                    p.column[k][l] = quad.vary[l ^ 2][k];
-                }
-                (p.x[l], p.y[l]) = (qx + LANE_DX[l], qy + LANE_DY[l]);
+                p.set_lane(l, &quad, l, (qx + LANE_DX[l], qy + LANE_DY[l]), 0.5, true);
                 assert_eq!(p.lane(l), l);
             }
             for l in 0..4 {

@@ -214,12 +214,10 @@ impl Shader for Phong {
     /// A deferred batch in the same call, its varyings read as whole lanes.
     #[inline]
     fn pixels<const N: usize>(&self, p: &Pixels<N>, mask: u32) -> [Vec3; N] {
-        let v3 = |k: usize| V3 {
-            x: *p.get(k),
-            y: *p.get(k + 1),
-            z: *p.get(k + 2),
-        };
-        self.lanes(|| (v3(0), v3(3), p.front), mask)
+        self.lanes(
+            || (V3::from_slots(&p.vary, 0), V3::from_slots(&p.vary, 3), p.front),
+            mask,
+        )
     }
 
     fn clear_color(&self) -> Vec3 {

@@ -125,11 +125,7 @@ impl<const L: usize> Inputs<L> {
     /// From a deferred batch: each varying's lanes as they are.
     #[inline(always)]
     fn of_pixels(p: &Pixels<L>) -> Inputs<L> {
-        let v3 = |k: usize| V3 {
-            x: *p.get(k),
-            y: *p.get(k + 1),
-            z: *p.get(k + 2),
-        };
+        let v3 = |k: usize| V3::from_slots(&p.vary, k);
         Inputs {
             u: *p.get(UV),
             v: *p.get(UV + 1),
