@@ -1,6 +1,7 @@
 //! Criterion benches: whole frames per mode (in AVX2 where the CPU has it, and in the baseline
 //! instruction set), each mode's shading kernel over a fixed batch of fragments (and of pixels
-//! in lanes, as the deferred tiles hand them over), the raster-only frame, and the stages
+//! in lanes, as the deferred tiles hand them over), the shading pass's gather of a frame's
+//! visible pixels into those lanes, the raster-only frame, and the stages
 //! before shading (vertex, clip + setup, binning), so that any change shows its cost.
 //! `woven bench` is the product-level benchmark (Table 1); these are for looking at one piece.
 
@@ -220,6 +221,80 @@ fn kernels(c: &mut Criterion) {
     }
 }
 
+/// The shading pass's gather ([`raster::gather`]) over the bench scene's visible pixels, in
+/// each instruction set this machine has: `gather/{mode}/{set}`. Each pixel takes the last
+/// triangle that covers it (a visibility buffer in submission order, without the depth test),
+/// and the pixels go in row order, `tile::BATCH` at a time, as the deferred tiles hand them
+/// over.
+fn gathers(c: &mut Criterion) {
+    let (s, mesh, cfg) = scene();
+    let u = Uniforms::new(&s);
+    let m = (&s.material).into();
+    gather(c, "phong", &Phong { u: u.clone(), m }, &mesh, &cfg);
+    let fabric = FabricShader::<FULL> {
+        u,
+        model: Model::new(&s.fabric),
+    };
+    gather(c, "fabric", &fabric, &mesh, &cfg);
+}
+
+fn gather<S: Shader<Vertex = woven::mesh::Vertex>>(
+    c: &mut Criterion,
+    name: &str,
+    shader: &S,
+    mesh: &Mesh,
+    cfg: &RasterConfig,
+) {
+    use woven::raster::fragment::{partner_edges, pixel_edges};
+    let clip = raster::vertex::run(shader, &mesh.vertices);
+    let (batch, _) = raster::setup::run::<S>(&clip, &mesh.triangles, cfg);
+    let w = cfg.width as usize;
+    let mut owner = vec![usize::MAX; w * cfg.height as usize];
+    for (t, tri) in batch.tris.iter().enumerate() {
+        for y in tri.y0..=tri.y1 {
+            for x in tri.x0..=tri.x1 {
+                let e = pixel_edges(tri, x, y);
+                if (0..3).all(|j| e[j] + i64::from(tri.bias[j]) >= 0) {
+                    owner[y as usize * w + x as usize] = t;
+                }
+            }
+        }
+    }
+    // (triangle, x, y, narrow): narrow where the pixel's and its partners' edge values fit in
+    // `i32`, which the visibility pass's block walk certifies for the pixels it writes.
+    let pixels: Vec<(usize, i32, i32, bool)> = (0..owner.len())
+        .filter(|&i| owner[i] != usize::MAX)
+        .map(|i| {
+            let (t, x, y) = (owner[i], (i % w) as i32, (i / w) as i32);
+            let own = pixel_edges(&batch.tris[t], x, y);
+            let [row, column] = partner_edges(&batch.tris[t], own, x, y);
+            let narrow = [own, row, column].iter().flatten().all(|&e| i32::try_from(e).is_ok());
+            (t, x, y, narrow)
+        })
+        .collect();
+    for simd in Simd::available() {
+        let isa = simd.resolve().unwrap();
+        c.bench_function(&format!("gather/{name}/{}", simd.name()), |b| {
+            b.iter(|| {
+                let mut p = Pixels::<BATCH>::new();
+                let mut acc = 0.0;
+                for chunk in pixels.chunks(BATCH) {
+                    for (i, &(_, x, y, _)) in chunk.iter().enumerate() {
+                        (p.x[i], p.y[i]) = (x, y);
+                    }
+                    let source = |i: usize| {
+                        let (t, _, _, narrow) = chunk[i];
+                        (&batch.tris[t], batch.vary_of(t), narrow)
+                    };
+                    raster::gather::fill::<S, BATCH>(isa, source, chunk.len(), &mut p);
+                    acc += p.vary[0][0] + p.depth[chunk.len() - 1];
+                }
+                black_box(acc)
+            })
+        });
+    }
+}
+
 fn front_end(c: &mut Criterion) {
     let (s, mesh, cfg) = scene();
     let shader = Phong {
@@ -270,6 +345,6 @@ fn pow(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20);
-    targets = frames, kernels, front_end, pow
+    targets = frames, kernels, gathers, front_end, pow
 }
 criterion_main!(benches);

@@ -9,8 +9,10 @@
 //! Phong's batches and Gouraud's 8 vertices ([`crate::shade::blinn_phong`]), `pow`
 //! ([`super::pow::pow_lanes_avx2`]), and the sRGB encoding of a run of pixels
 //! ([`crate::color::encode_slice`], whose table reads are gathers in AVX2), and the
-//! visibility pass's walk in 4×2 blocks ([`crate::raster::block`]), one call per triangle;
-//! the rasterizer learns the set from [`crate::raster::Shader::isa`]. AVX2 holds eight lanes
+//! visibility pass's walk in 4×2 blocks ([`crate::raster::block`]), one call per triangle,
+//! and the shading pass's gather of a batch of visible pixels into lanes
+//! ([`crate::raster::gather`]); the rasterizer learns the set from
+//! [`crate::raster::Shader::isa`]. AVX2 holds eight lanes
 //! to SSE2's four, with the blends and the 32-bit integer lanes that the weave and the noise
 //! want.
 //!
@@ -153,8 +155,8 @@ mod tests {
             }
         }
         // lit fabric lanes and the model's two stages, Phong's fragments, Gouraud's vertices,
-        // pow, the sRGB encoder, the visibility pass's blocks.
-        assert_eq!(copies, 8);
+        // pow, the sRGB encoder, the visibility pass's blocks, the shading pass's gather.
+        assert_eq!(copies, 9);
     }
 
     #[test]

@@ -299,11 +299,11 @@ pub fn edges_depth(tri: &Triangle, e: [i64; 3]) -> ([f32; 3], f32) {
 /// multiplications.
 #[inline(always)]
 pub fn partner_edges(tri: &Triangle, e: [i64; 3], x: i32, y: i32) -> [[i64; 3]; 2] {
-    let (right, down) = (x & 1 == 0, y & 1 == 0);
-    let step = |i: usize, d: i64, forward: bool| if forward { e[i] + d } else { e[i] - d };
+    // +1 towards a partner right or below (even coordinates), −1 left or above (odd).
+    let (dx, dy) = (1 - 2 * i64::from(x & 1), 1 - 2 * i64::from(y & 1));
     [
-        core::array::from_fn(|i| step(i, tri.edges[i].a(), right)),
-        core::array::from_fn(|i| step(i, tri.edges[i].b(), down)),
+        core::array::from_fn(|i| e[i] + dx * tri.edges[i].a()),
+        core::array::from_fn(|i| e[i] + dy * tri.edges[i].b()),
     ]
 }
 

@@ -6,7 +6,8 @@
 //!          → fixed-point triangle setup         setup.rs  } fused, one chunk of triangles
 //!          → binning into tiles                 bin.rs    } per task, in parallel
 //!          → tiles in parallel, 2×2 quads       tile.rs   (naive.rs: the oracle, one bbox loop)
-//!            (deferred: visibility in 4×2 blocks  block.rs)
+//!            (deferred: visibility in 4×2 blocks  block.rs,
+//!             visible pixels gathered into lanes gather.rs)
 //!          → depth test, interpolation, shade   fragment.rs
 //!          → resolve to 8-bit                   target.rs
 //! ```
@@ -27,6 +28,7 @@ pub mod bin;
 pub mod block;
 pub mod clip;
 pub mod fragment;
+pub mod gather;
 pub mod naive;
 pub mod quad32;
 pub mod setup;

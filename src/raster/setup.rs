@@ -82,13 +82,17 @@ impl Edge {
 }
 
 /// A triangle ready to rasterize; its varyings are in its [`Batch`].
+///
+/// `repr(C)`, in this order, so that the eight 4-byte words from `z` to the end are the
+/// interpolation constants (`z`, `inv_w`, `inv_area`) and then the fill-rule biases with the
+/// facing: the shading pass's AVX2 gather loads them as one row of eight
+/// (`gather::avx2`), and a triangle is still 96 bytes.
 #[derive(Clone, Copy, Debug)]
+#[repr(C)]
 pub struct Triangle {
     /// `edges[i]` is the edge opposite vertex `i`, so `edges[i](p) / area` is the barycentric
     /// weight of vertex `i` at `p` (in screen space).
     pub edges: [Edge; 3],
-    /// Each edge's fill-rule bias (see [`Edge::new`]).
-    pub bias: [i8; 3],
     /// Inclusive pixel bounding box, clipped to the viewport; never empty.
     pub x0: i32,
     pub y0: i32,
@@ -100,9 +104,21 @@ pub struct Triangle {
     pub inv_w: [f32; 3],
     /// `1 / area` (area in 1/256-px units squared, as f32).
     pub inv_area: f32,
+    /// Each edge's fill-rule bias (see [`Edge::new`]).
+    pub bias: [i8; 3],
     /// Whether the triangle faces the viewer (counter-clockwise in NDC, as in OpenGL).
     pub front: bool,
 }
+
+/// The interpolation constants' row: `z`, `inv_w` and `inv_area` in that order, then four
+/// bytes that end the triangle.
+const _: () = {
+    use core::mem::{offset_of, size_of};
+    assert!(offset_of!(Triangle, inv_w) == offset_of!(Triangle, z) + 12);
+    assert!(offset_of!(Triangle, inv_area) == offset_of!(Triangle, z) + 24);
+    assert!(offset_of!(Triangle, z) + 32 == size_of::<Triangle>());
+    assert!(size_of::<Triangle>() == 96);
+};
 
 /// Clips and sets up every triangle into one batch, in submission order (the naive oracle's
 /// input). Chunks run in parallel and are concatenated in order, so the list is the same for

@@ -13,11 +13,12 @@
 use super::bin::{Grid, TileRect};
 use super::block;
 use super::fragment::{self, LaneFloats, Pixels, Target};
+use super::gather;
 use super::quad32;
 use super::setup::{Batch, Triangle};
 use super::step::{self, Step, Stepper, Stepper32};
 use super::target::{Buffers, cleared, resolve_row};
-use super::{Blend, MAX_VARYINGS, RasterConfig, Shader};
+use super::{Blend, RasterConfig, Shader};
 use crate::math::simd::Isa;
 use rayon::prelude::*;
 use std::sync::Mutex;
@@ -138,8 +139,8 @@ const fn uncleared<S: Shader>() -> bool {
 }
 
 /// A visible triangle's id in the visibility pass: its batch in the high bits, its index in
-/// the batch in the low ones. A batch holds at most `CHUNK` × 7 triangles (a triangle clipped
-/// by all six planes has at most nine vertices), far below 2^20.
+/// the batch in the low ones, and [`NARROW`] on top. A batch holds at most `CHUNK` × 7
+/// triangles (a triangle clipped by all six planes has at most nine vertices), far below 2^20.
 const TRI_BITS: u32 = 20;
 /// Visible pixels shaded together in the deferred pass (at most 32: the mask is a `u32`).
 /// 32 measured faster than 16 (phong 24.0 → 22.2 ms per frame at 1 thread, fabric 36.1 →
@@ -149,6 +150,11 @@ pub const BATCH: usize = 32;
 const _: () = assert!(BATCH >= 1 && BATCH <= 32);
 /// More batches than the ids can name (over 8M input triangles) are drawn forward.
 const MAX_BATCHES: usize = 1 << (32 - TRI_BITS - 1);
+/// The top bit of an id: set where the block walk wrote it, which runs only where every edge
+/// value it reads fits in `i32` (`block::visible`). Its blocks hold each pixel it covers
+/// with the pixel's quad partners, so the shading pass may evaluate those in `i32` too
+/// ([`gather::fill`]).
+const NARROW: u32 = 1 << 31;
 
 /// Draws tile `t`'s triangles into `buf` (row-major within the tile): the batches in order,
 /// each batch's list in order, which is submission order.
@@ -229,7 +235,7 @@ fn visibility(isa: Isa, batches: &[Batch], t: usize, rect: TileRect, target: &mu
         for &i in &b.bins.lists[t] {
             debug_assert!(i < 1 << TRI_BITS);
             let (tri, id) = (&b.tris[i as usize], (bi as u32) << TRI_BITS | i);
-            if !block::visible(isa, tri, rect, target, ids, id) {
+            if !block::visible(isa, tri, rect, target, ids, id | NARROW) {
                 walk(tri, rect, &mut Visible { target, ids, id });
             }
         }
@@ -237,10 +243,10 @@ fn visibility(isa: Isa, batches: &[Batch], t: usize, rect: TileRect, target: &mu
 }
 
 /// The shading pass: every visible pixel once, in batches of [`BATCH`] for
-/// [`Shader::pixels`]. Each pixel brings its lane of the batch ([`Pixels`]): every varying
-/// and, if the shader takes derivatives, the derivative varyings at its row and column
-/// partners, each interpolated from its triangle exactly as the forward path interpolates that
-/// lane of the quad.
+/// [`Shader::pixels`]. Each pixel brings its lane of the batch ([`Pixels`], filled by
+/// [`gather::fill`]): every varying and, if the shader takes derivatives, the derivative
+/// varyings at its row and column partners, each interpolated from its triangle exactly as the
+/// forward path interpolates that lane of the quad.
 fn shade_visible<S: Shader>(
     shader: &S,
     batches: &[Batch],
@@ -249,19 +255,10 @@ fn shade_visible<S: Shader>(
     ids: &[u32],
 ) -> u64 {
     let mut lanes = Pixels::<BATCH>::new();
-    // Each pixel's index in the tile's colour buffer.
+    // Each pixel's index in the tile's buffers, from which its triangle's id is read.
     let mut at = [0usize; BATCH];
-    // Each pixel's own varyings as a row, written whole by the interpolation and turned into
-    // the batch's lanes at the flush, where the compiler transposes them with shuffles.
-    let mut rows = [[0.0f32; MAX_VARYINGS]; BATCH];
-    let flush = |lanes: &mut Pixels<BATCH>,
-                 rows: &[[f32; MAX_VARYINGS]; BATCH],
-                 at: &[usize; BATCH],
-                 n: usize,
-                 color: &mut [glam::Vec3]| {
-        for k in 0..S::VARYINGS {
-            lanes.vary[k] = core::array::from_fn(|i| rows[i][k]);
-        }
+    let flush = |lanes: &mut Pixels<BATCH>, at: &[usize; BATCH], n: usize, color: &mut [glam::Vec3]| {
+        gather::fill::<S, BATCH>(shader.isa(), |i| source(batches, ids[at[i]]), n, lanes);
         let c = shader.pixels(lanes, u32::MAX >> (32 - n));
         for k in 0..n {
             color[at[k]] = c[k];
@@ -272,42 +269,30 @@ fn shade_visible<S: Shader>(
     for y in rect.y0..rect.y1 {
         let start = target.index(rect.x0, y);
         for (x, px) in written(&target.depth[start..start + rect.width()], rect.x0, start) {
-            let id = ids[px];
-            let (b, i) = (
-                &batches[(id >> TRI_BITS) as usize],
-                (id & ((1 << TRI_BITS) - 1)) as usize,
-            );
-            let tri = &b.tris[i];
-            let vary = b.vary_of(i);
-            let e = fragment::pixel_edges(tri, x, y);
-            let (bary, depth) = fragment::edges_depth(tri, e);
-            fragment::interpolate_lane::<S>(tri, vary, &bary, 0..S::VARYINGS, &mut rows[n]);
-            if !S::DERIVATIVES.is_empty() {
-                // `ddx` reads the row partner, `ddy` the column partner; the diagonal neither.
-                let [row, column] = fragment::partner_edges(tri, e, x, y);
-                for (side, e) in [(&mut lanes.row, row), (&mut lanes.column, column)] {
-                    let (bary, _) = fragment::edges_depth(tri, e);
-                    let mut partner = [0.0; MAX_VARYINGS];
-                    fragment::interpolate_lane::<S>(tri, vary, &bary, S::DERIVATIVES, &mut partner);
-                    for k in S::DERIVATIVES {
-                        side[k][n] = partner[k];
-                    }
-                }
-            }
-            (lanes.x[n], lanes.y[n], lanes.depth[n], lanes.front[n]) = (x, y, depth, tri.front);
-            at[n] = px;
+            (lanes.x[n], lanes.y[n], at[n]) = (x, y, px);
             n += 1;
             shaded += 1;
             if n == BATCH {
-                flush(&mut lanes, &rows, &at, n, target.color);
+                flush(&mut lanes, &at, n, target.color);
                 n = 0;
             }
         }
     }
     if n > 0 {
-        flush(&mut lanes, &rows, &at, n, target.color);
+        flush(&mut lanes, &at, n, target.color);
     }
     shaded
+}
+
+/// The triangle a visibility id names ([`TRI_BITS`]), its varyings, and whether the id is
+/// [`NARROW`].
+#[inline(always)]
+fn source(batches: &[Batch], id: u32) -> (&Triangle, &[f32], bool) {
+    let (b, i) = (
+        &batches[((id & !NARROW) >> TRI_BITS) as usize],
+        (id & ((1 << TRI_BITS) - 1)) as usize,
+    );
+    (&b.tris[i], b.vary_of(i), id & NARROW != 0)
 }
 
 /// The pixels of a row that some triangle reached (the others' ids were never written), left
