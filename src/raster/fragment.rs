@@ -170,16 +170,20 @@ impl<const N: usize> Pixels<N> {
 }
 
 /// Per pixel, the value at the odd coordinate (`at`) of a quad pair less the one at the even:
-/// `partner − own` where the pixel's own coordinate is even, `own − partner` where it is odd.
+/// `partner − own` where the pixel's own coordinate is even, `own − partner` where it is odd
+/// (both computed and one kept: negating one difference would turn a +0 into −0).
+///
+/// A plain loop, not `array::from_fn`: called from the shaders' AVX2 batches, its closure
+/// was left out of line, compiled without AVX2 and unvectorised (53 instructions a pixel for
+/// fabric's four derivatives).
 #[inline(always)]
 fn odd_less_even<const N: usize>(own: &[f32; N], partner: &[f32; N], at: &[i32; N]) -> [f32; N] {
-    core::array::from_fn(|i| {
-        if at[i] & 1 == 0 {
-            partner[i] - own[i]
-        } else {
-            own[i] - partner[i]
-        }
-    })
+    let mut out = [0.0; N];
+    for i in 0..N {
+        let (rising, falling) = (partner[i] - own[i], own[i] - partner[i]);
+        out[i] = if at[i] & 1 == 0 { rising } else { falling };
+    }
+    out
 }
 
 /// [`Shader::pixels`]' default: each pixel of `p` as its quad ([`Pixels::quad`]), the batch
