@@ -5,7 +5,6 @@
 //! equals [`Model::point`] and [`Model::brdf`] bit for bit (`tests::lanes_equal_the_model`).
 //!
 
-use super::mdf::Lobe;
 use super::model::{FarField, Model};
 use crate::math::lanes::{V3, each, floor, is_finite, select, trunc_small};
 use crate::math::pow::pow_lanes_inline as pow_lanes;
@@ -332,25 +331,36 @@ impl Model {
     }
 
     /// `Model::far`: the area-weighted warp, weft and gap BRDFs, each lobe widened by all of
-    /// its deformation's variance, with the mean occlusion.
+    /// its deformation's variance, with the mean occlusion, summed in that order.
+    ///
+    /// A loop over the three, not a closure called three times: LLVM left that closure out of
+    /// line, where it was compiled without the AVX2 of the batch that calls it (69 M
+    /// instructions of a fabric frame at SSE width).
     #[inline(always)]
     fn far_lanes<const N: usize>(&self, k1: V3<N>, k2: V3<N>, full: bool) -> V3<N> {
         let FarField { warp, weft, ao } = self.far_field(full);
         let [fw, ff, fg] = self.fractions;
-        let uniform = |is_warp: bool, gap: bool, lobe: Lobe, ao: f32, color: glam::Vec3| Points {
-            warp: [is_warp; N],
-            gap: [gap; N],
-            ex: [lobe.ex; N],
-            ey: [lobe.ey; N],
-            d: ([0.0; N], [0.0; N]),
-            ao: [ao; N],
-            color: V3::splat(color),
-            mix: [0.0; N],
-        };
-        let f = |p: Points<N>, w: f32| self.brdf_near(&p, k1, k2).scale([w; N]);
-        f(uniform(true, false, warp, ao, self.warp_color), fw)
-            + f(uniform(false, false, weft, ao, self.weft_color), ff)
-            + f(uniform(false, true, weft, 1.0, self.gap_albedo), fg)
+        let parts = [
+            (true, false, warp, ao, self.warp_color, fw),
+            (false, false, weft, ao, self.weft_color, ff),
+            (false, true, weft, 1.0, self.gap_albedo, fg),
+        ];
+        let mut terms = [V3::splat(glam::Vec3::ZERO); 3];
+        for (term, (is_warp, gap, lobe, ao, color, weight)) in terms.iter_mut().zip(parts) {
+            let p = Points {
+                warp: [is_warp; N],
+                gap: [gap; N],
+                ex: [lobe.ex; N],
+                ey: [lobe.ey; N],
+                d: ([0.0; N], [0.0; N]),
+                ao: [ao; N],
+                color: V3::splat(color),
+                mix: [0.0; N],
+            };
+            *term = self.brdf_near(&p, k1, k2).scale([weight; N]);
+        }
+        let [warp, weft, gap] = terms;
+        warp + weft + gap
     }
 
     /// [`Model::brdf`]'s near field for `N` points.
