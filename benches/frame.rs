@@ -121,16 +121,14 @@ fn kernel<S: Shader<Vertex = woven::mesh::Vertex>>(c: &mut Criterion, name: &str
     let quads: Vec<Quad> = outs
         .windows(2)
         .map(|w| {
-            let mut q = Quad {
-                vary: [[0.0; MAX_VARYINGS]; 4],
-            };
-            for (l, lane) in q.vary.iter_mut().enumerate() {
+            let mut q = [[0.0; MAX_VARYINGS]; 4];
+            for (l, lane) in q.iter_mut().enumerate() {
                 let t = l as f32 / 4.0;
                 for (k, v) in lane.iter_mut().enumerate() {
                     *v = w[0].vary[k] + (w[1].vary[k] - w[0].vary[k]) * t;
                 }
             }
-            q
+            Quad::from_lanes(q)
         })
         .collect();
     c.bench_function(&format!("kernel16k/{name}"), |b| {

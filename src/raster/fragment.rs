@@ -1,21 +1,40 @@
 //! What happens to one 2×2 quad once its coverage is known: depth test, perspective-correct
 //! interpolation, shading and the write. The tiled rasterizer and the naive oracle both call
 //! [`shade_quad`], so they can only differ in *which* quads they visit, never in what a quad
-//! computes; deferred tiles shade with the same [`lane_depths`] and [`interpolate_into`].
+//! computes; deferred tiles interpolate with the same expressions ([`bary_depth`],
+//! [`interpolate_lane`], `raster::gather`).
 //!
 //! Lanes are numbered `0 = (x, y)`, `1 = (x+1, y)`, `2 = (x, y+1)`, `3 = (x+1, y+1)`. Lanes
-//! that are not shaded are still interpolated ("helper" lanes, as on a GPU) for the varyings a
-//! shader differentiates ([`Shader::DERIVATIVES`]), so that `ddx`/`ddy` see the whole quad.
-//! Every lane value is the same expression of the same inputs whether or not it is shaded, so
-//! which lanes are interpolated cannot change a bit of the result.
+//! that are not shaded are still interpolated ("helper" lanes, as on a GPU), so that
+//! `ddx`/`ddy` see the whole quad. Every lane value is the same expression of the same inputs
+//! whether or not it is shaded, so which lanes are interpolated cannot change a bit of the
+//! result.
 
 use super::setup::Triangle;
 use super::{Blend, MAX_VARYINGS, Shader};
 use glam::{Vec2, Vec3, Vec4};
 
-/// The interpolated varyings of the four lanes of a quad.
+/// The interpolated varyings of the four lanes of a quad, varying-major: `vary[k][l]` is
+/// varying `k` at lane `l`. Interpolation computes a varying at all four lanes in one
+/// four-wide step ([`interpolate`]); lane-major, each lane was a row to transpose into.
 pub struct Quad {
-    pub vary: [[f32; MAX_VARYINGS]; 4],
+    pub vary: [[f32; 4]; MAX_VARYINGS],
+}
+
+impl Quad {
+    /// A quad of zeros.
+    pub fn zero() -> Quad {
+        Quad {
+            vary: [[0.0; 4]; MAX_VARYINGS],
+        }
+    }
+
+    /// The quad whose lane `l` has the varyings `lanes[l]`.
+    pub fn from_lanes(lanes: [[f32; MAX_VARYINGS]; 4]) -> Quad {
+        Quad {
+            vary: core::array::from_fn(|k| core::array::from_fn(|l| lanes[l][k])),
+        }
+    }
 }
 
 /// One covered pixel as its shader sees it.
@@ -48,7 +67,7 @@ impl<'a> Fragment<'a> {
     /// Varying `k` at this pixel.
     #[inline(always)]
     pub fn get(&self, k: usize) -> f32 {
-        self.quad.vary[self.lane][k]
+        self.quad.vary[k][self.lane]
     }
     #[inline(always)]
     pub fn vec2(&self, k: usize) -> Vec2 {
@@ -67,13 +86,13 @@ impl<'a> Fragment<'a> {
     #[inline(always)]
     pub fn ddx(&self, k: usize) -> f32 {
         let row = self.lane & 2;
-        self.quad.vary[row + 1][k] - self.quad.vary[row][k]
+        self.quad.vary[k][row + 1] - self.quad.vary[k][row]
     }
     /// `∂/∂y` of varying `k`: the difference down this pixel's quad column.
     #[inline(always)]
     pub fn ddy(&self, k: usize) -> f32 {
         let col = self.lane & 1;
-        self.quad.vary[col + 2][k] - self.quad.vary[col][k]
+        self.quad.vary[k][col + 2] - self.quad.vary[k][col]
     }
 }
 
@@ -143,9 +162,9 @@ impl<const N: usize> Pixels<N> {
     /// interpolated them. For batches made outside a tile (tests, benches).
     pub fn set_lane(&mut self, i: usize, quad: &Quad, lane: usize, (x, y): (i32, i32), depth: f32, front: bool) {
         for k in 0..MAX_VARYINGS {
-            self.vary[k][i] = quad.vary[lane][k];
-            self.row[k][i] = quad.vary[lane ^ 1][k];
-            self.column[k][i] = quad.vary[lane ^ 2][k];
+            self.vary[k][i] = quad.vary[k][lane];
+            self.row[k][i] = quad.vary[k][lane ^ 1];
+            self.column[k][i] = quad.vary[k][lane ^ 2];
         }
         (self.x[i], self.y[i], self.depth[i], self.front[i]) = (x, y, depth, front);
     }
@@ -155,15 +174,13 @@ impl<const N: usize> Pixels<N> {
     /// [`Shader::fragments`]. The other slots are zero.
     pub fn quad(&self, i: usize, derivatives: core::ops::Range<usize>) -> Quad {
         let lane = self.lane(i);
-        let mut q = Quad {
-            vary: [[0.0; MAX_VARYINGS]; 4],
-        };
+        let mut q = Quad::zero();
         for k in 0..MAX_VARYINGS {
-            q.vary[lane][k] = self.vary[k][i];
+            q.vary[k][lane] = self.vary[k][i];
         }
         for k in derivatives {
-            q.vary[lane ^ 1][k] = self.row[k][i];
-            q.vary[lane ^ 2][k] = self.column[k][i];
+            q.vary[k][lane ^ 1] = self.row[k][i];
+            q.vary[k][lane ^ 2] = self.column[k][i];
         }
         q
     }
@@ -265,15 +282,19 @@ pub fn lane_floats(e: &Lanes) -> LaneFloats {
     e.map(|edge| edge.map(|v| v as f32))
 }
 
-/// Screen-space barycentrics and depth of each lane (z/w is affine in screen space).
+/// The screen-space barycentrics of a quad's lanes, vertex-major: `b[j][l]` is vertex `j`'s
+/// weight at lane `l`.
+pub type Bary = [[f32; 4]; 3];
+
+/// Screen-space barycentrics and depth of each lane (z/w is affine in screen space): each
+/// lane's [`bary_depth`], computed four lanes at a time.
 #[inline(always)]
-pub fn lane_depths(tri: &Triangle, e: &LaneFloats) -> ([[f32; 3]; 4], [f32; 4]) {
-    let mut bary = [[0.0f32; 3]; 4];
-    let mut z = [0.0f32; 4];
-    for l in 0..4 {
-        (bary[l], z[l]) = bary_depth(tri, [e[0][l], e[1][l], e[2][l]]);
-    }
-    (bary, z)
+pub fn lane_depths(tri: &Triangle, e: &LaneFloats) -> (Bary, [f32; 4]) {
+    // In `Vec4`s (SSE registers on x86-64), so that LLVM does not regroup the lanes: left to
+    // itself it vectorised each lane's three weights and shuffled every quad into that shape.
+    let b = [0, 1, 2].map(|j| Vec4::from_array(e[j]) * tri.inv_area);
+    let z = b[0] * tri.z[0] + b[1] * tri.z[1] + b[2] * tri.z[2];
+    ([b[0].to_array(), b[1].to_array(), b[2].to_array()], z.to_array())
 }
 
 /// The barycentrics and depth of one pixel from its three edge values (as floats).
@@ -311,42 +332,27 @@ pub fn partner_edges(tri: &Triangle, e: [i64; 3], x: i32, y: i32) -> [[i64; 3]; 
     ]
 }
 
-/// Perspective-correct varyings (interpolate attr/w and 1/w, divide): every varying at the
-/// lanes in `shaded`, the shader's [`Shader::DERIVATIVES`] at the others. `vary` is the
+/// Perspective-correct varyings (interpolate attr/w and 1/w, divide), every varying at every
+/// lane, each lane's [`interpolate_lane`] computed four lanes at a time. `vary` is the
 /// triangle's ([`super::setup::Batch::vary_of`]).
 #[inline(always)]
-pub fn interpolate<S: Shader>(tri: &Triangle, vary: &[f32], bary: &[[f32; 3]; 4], shaded: u32) -> Quad {
-    let mut quad = Quad {
-        vary: [[0.0; MAX_VARYINGS]; 4],
-    };
-    interpolate_into::<S>(tri, vary, bary, shaded, &mut quad);
+pub fn interpolate<S: Shader>(tri: &Triangle, vary: &[f32], bary: &Bary) -> Quad {
+    let mut quad = Quad::zero();
+    if S::VARYINGS > 0 {
+        let n = S::VARYINGS;
+        let v = [&vary[..n], &vary[n..2 * n], &vary[2 * n..3 * n]];
+        // Four lanes per step in `Vec4`s, as in `lane_depths`.
+        let p = [0, 1, 2].map(|j| Vec4::from_array(bary[j]) * tri.inv_w[j]);
+        let r = Vec4::ONE / (p[0] + p[1] + p[2]);
+        for k in 0..n {
+            quad.vary[k] = ((p[0] * v[0][k] + p[1] * v[1][k] + p[2] * v[2][k]) * r).to_array();
+        }
+    }
     quad
 }
 
-/// [`interpolate`] into an existing quad, leaving the slots it does not need as they were (no
-/// shader reads them), so that the deferred path neither clears nor copies 256-byte quads.
-#[inline(always)]
-pub fn interpolate_into<S: Shader>(tri: &Triangle, vary: &[f32], bary: &[[f32; 3]; 4], shaded: u32, quad: &mut Quad) {
-    if S::DERIVATIVES.is_empty() {
-        // No helper lanes needed: every lane gets every varying, with no branch on the
-        // (unpredictable) mask; a lane's values do not depend on which lanes are computed.
-        for l in 0..4 {
-            interpolate_lane::<S>(tri, vary, &bary[l], 0..S::VARYINGS, &mut quad.vary[l]);
-        }
-        return;
-    }
-    for l in 0..4 {
-        let slots = if shaded & (1 << l) != 0 {
-            0..S::VARYINGS
-        } else {
-            S::DERIVATIVES
-        };
-        interpolate_lane::<S>(tri, vary, &bary[l], slots, &mut quad.vary[l]);
-    }
-}
-
-/// The varyings `slots` of one lane, from its barycentrics: what [`interpolate_into`] does for
-/// each lane, and what the deferred path calls for just the lanes a pixel needs.
+/// The varyings `slots` of one pixel, from its barycentrics: a lane of [`interpolate`], and
+/// what the deferred path's baseline gather (`raster::gather::rows`) calls for a pixel.
 #[inline(always)]
 pub fn interpolate_lane<S: Shader>(
     tri: &Triangle,
@@ -421,7 +427,7 @@ pub fn shade_quad<S: Shader>(
             return 0;
         }
     }
-    let quad = interpolate::<S>(tri, vary, &bary, mask);
+    let quad = interpolate::<S>(tri, vary, &bary);
     let frags: [Fragment<'_>; 4] = core::array::from_fn(|l| Fragment {
         quad: &quad,
         lane: l,

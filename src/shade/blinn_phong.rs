@@ -321,15 +321,13 @@ mod tests {
             const FRAGS: usize = crate::raster::tile::BATCH;
             let phong = Phong { u: u.clone(), m };
             let quads: [Quad; FRAGS / 4] = core::array::from_fn(|q| {
-                let mut quad = Quad {
-                    vary: [[0.0; MAX_VARYINGS]; 4],
-                };
-                for (l, lane) in quad.vary.iter_mut().enumerate() {
+                let mut lanes = [[0.0; MAX_VARYINGS]; 4];
+                for (l, lane) in lanes.iter_mut().enumerate() {
                     let vertex = &v[(2 * q + l) % BATCH];
                     lane[..3].copy_from_slice(&vertex.position.to_array());
                     lane[3..6].copy_from_slice(&vertex.normal.to_array());
                 }
-                quad
+                Quad::from_lanes(lanes)
             });
             let frags: [Fragment<'_>; FRAGS] =
                 core::array::from_fn(|i| Fragment::new(&quads[i / 4], i % 4, 0, 0, 0.5, (i + k) % 3 != 0));

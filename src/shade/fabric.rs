@@ -312,12 +312,10 @@ mod tests {
     /// normals and tangents (some zero, some facing away), UV footprints from a tenth of a cell
     /// to several cells per pixel (the far field), now and then a huge or non-finite UV.
     fn quad(rng: &mut Rng) -> Quad {
-        let mut q = Quad {
-            vary: [[0.0; MAX_VARYINGS]; 4],
-        };
+        let mut q = [[0.0; MAX_VARYINGS]; 4];
         let (u0, v0) = (rng.range(-2.0, 2.0), rng.range(-2.0, 2.0));
         let step = 10f32.powf(rng.range(-4.0, -1.0));
-        for (l, lane) in q.vary.iter_mut().enumerate() {
+        for (l, lane) in q.iter_mut().enumerate() {
             for x in &mut lane[..10] {
                 *x = rng.range(-1.0, 1.0);
             }
@@ -326,12 +324,12 @@ mod tests {
             lane[UV + 1] = v0 + step * (l >> 1) as f32 * rng.range(0.5, 1.5);
         }
         match (rng.unit() * 40.0) as u32 {
-            0 => q.vary[1][N..N + 3].copy_from_slice(&[0.0; 3]),
-            1 => q.vary[2][UV] = f32::NAN,
-            2 => q.vary[3][UV + 1] = 3.0e9,
+            0 => q[1][N..N + 3].copy_from_slice(&[0.0; 3]),
+            1 => q[2][UV] = f32::NAN,
+            2 => q[3][UV + 1] = 3.0e9,
             _ => {}
         }
-        q
+        Quad::from_lanes(q)
     }
 
     fn check<const LOOK: u8>(params: &FabricParams, name: &str) {
