@@ -15,7 +15,7 @@
 //!
 //! The baseline ([`rows`]) interpolates a pixel at a time, its varyings as one row that the
 //! compiler vectorises across `k`, and transposes the rows into lanes at the end. With AVX2
-//! ([`avx2`]) eight pixels go at once, one per lane: each pixel's triangle constants and
+//! (`avx2`) eight pixels go at once, one per lane: each pixel's triangle constants and
 //! vertex varyings are loaded as rows and transposed in registers, so every expression above
 //! is one instruction for eight pixels, and the results are stored straight into the lanes.
 

@@ -104,7 +104,7 @@ pub struct Triangle {
     pub inv_w: [f32; 3],
     /// `1 / area` (area in 1/256-px units squared, as f32).
     pub inv_area: f32,
-    /// Each edge's fill-rule bias (see [`Edge::new`]).
+    /// Each edge's fill-rule bias (see `Edge::new`).
     pub bias: [i8; 3],
     /// Whether the triangle faces the viewer (counter-clockwise in NDC, as in OpenGL).
     pub front: bool,

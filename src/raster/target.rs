@@ -154,7 +154,7 @@ fn resolve_row_srgb<S: Shader>(shader: &S, src: &mut [Vec3], unwritten: Option<(
 /// clear colour whatever its colour entry holds: with a LESS test every written pixel has a
 /// finite depth (z/w ≤ 1 after clipping), so the colour buffer need not be cleared. Such
 /// pixels get the clear colour's bytes, encoded once per row. sRGB shaders encode the others
-/// in runs ([`resolve_row_srgb`]); display-referred ones (the debug views) one by one, and
+/// in runs (`resolve_row_srgb`); display-referred ones (the debug views) one by one, and
 /// without a depth test (blending, the overdraw view), where neighbouring pixels are often
 /// equal, through a cache of the last encoded value keyed on the exact bits. On the lit
 /// surface that cache measured slower than encoding every pixel.
