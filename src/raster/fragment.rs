@@ -290,11 +290,17 @@ pub type Bary = [[f32; 4]; 3];
 /// lane's [`bary_depth`], computed four lanes at a time.
 #[inline(always)]
 pub fn lane_depths(tri: &Triangle, e: &LaneFloats) -> (Bary, [f32; 4]) {
-    // In `Vec4`s (SSE registers on x86-64), so that LLVM does not regroup the lanes: left to
-    // itself it vectorised each lane's three weights and shuffled every quad into that shape.
-    let b = [0, 1, 2].map(|j| Vec4::from_array(e[j]) * tri.inv_area);
-    let z = b[0] * tri.z[0] + b[1] * tri.z[1] + b[2] * tri.z[2];
-    ([b[0].to_array(), b[1].to_array(), b[2].to_array()], z.to_array())
+    let mut b = [[0.0f32; 4]; 3];
+    for j in 0..3 {
+        for l in 0..4 {
+            b[j][l] = e[j][l] * tri.inv_area;
+        }
+    }
+    let mut z = [0.0f32; 4];
+    for l in 0..4 {
+        z[l] = b[0][l] * tri.z[0] + b[1][l] * tri.z[1] + b[2][l] * tri.z[2];
+    }
+    (b, z)
 }
 
 /// The barycentrics and depth of one pixel from its three edge values (as floats).
@@ -341,11 +347,20 @@ pub fn interpolate<S: Shader>(tri: &Triangle, vary: &[f32], bary: &Bary) -> Quad
     if S::VARYINGS > 0 {
         let n = S::VARYINGS;
         let v = [&vary[..n], &vary[n..2 * n], &vary[2 * n..3 * n]];
-        // Four lanes per step in `Vec4`s, as in `lane_depths`.
-        let p = [0, 1, 2].map(|j| Vec4::from_array(bary[j]) * tri.inv_w[j]);
-        let r = Vec4::ONE / (p[0] + p[1] + p[2]);
+        let mut p = [[0.0f32; 4]; 3];
+        for j in 0..3 {
+            for l in 0..4 {
+                p[j][l] = bary[j][l] * tri.inv_w[j];
+            }
+        }
+        let mut r = [0.0f32; 4];
+        for l in 0..4 {
+            r[l] = 1.0 / (p[0][l] + p[1][l] + p[2][l]);
+        }
         for k in 0..n {
-            quad.vary[k] = ((p[0] * v[0][k] + p[1] * v[1][k] + p[2] * v[2][k]) * r).to_array();
+            for l in 0..4 {
+                quad.vary[k][l] = (p[0][l] * v[0][k] + p[1][l] * v[1][k] + p[2][l] * v[2][k]) * r[l];
+            }
         }
     }
     quad
