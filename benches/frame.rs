@@ -243,7 +243,7 @@ fn gather<S: Shader<Vertex = woven::mesh::Vertex>>(
     mesh: &Mesh,
     cfg: &RasterConfig,
 ) {
-    use woven::raster::fragment::{partner_edges, pixel_edges};
+    use woven::raster::fragment::pixel_edges;
     let clip = raster::vertex::run(shader, &mesh.vertices);
     let (batch, _) = raster::setup::run::<S>(&clip, &mesh.triangles, cfg);
     let w = cfg.width as usize;
@@ -258,16 +258,12 @@ fn gather<S: Shader<Vertex = woven::mesh::Vertex>>(
             }
         }
     }
-    // (triangle, x, y, narrow): narrow where the pixel's and its partners' edge values fit in
-    // `i32`, which the visibility pass's block walk certifies for the pixels it writes.
+    // (triangle, x, y, narrow): the visibility pass's block walk certifies narrow pixels.
     let pixels: Vec<(usize, i32, i32, bool)> = (0..owner.len())
         .filter(|&i| owner[i] != usize::MAX)
         .map(|i| {
             let (t, x, y) = (owner[i], (i % w) as i32, (i / w) as i32);
-            let own = pixel_edges(&batch.tris[t], x, y);
-            let [row, column] = partner_edges(&batch.tris[t], own, x, y);
-            let narrow = [own, row, column].iter().flatten().all(|&e| i32::try_from(e).is_ok());
-            (t, x, y, narrow)
+            (t, x, y, raster::gather::is_narrow(&batch.tris[t], x, y))
         })
         .collect();
     for simd in Simd::available() {

@@ -47,6 +47,16 @@ pub fn fill<'a, S: Shader, const N: usize>(
     rows::<S, N>(source, n, p);
 }
 
+/// Whether pixel `(x, y)` is narrow for `tri` ([`fill`]): covered by it, with its own and
+/// its quad partners' edge values in `i32` range. The visibility pass knows it without this
+/// test (`tile::NARROW`); tests and benches that make batches of their own ask here.
+pub fn is_narrow(tri: &Triangle, x: i32, y: i32) -> bool {
+    let own = fragment::pixel_edges(tri, x, y);
+    let [row, column] = fragment::partner_edges(tri, own, x, y);
+    let fits = [own, row, column].iter().flatten().all(|&e| i32::try_from(e).is_ok());
+    fits && (0..3).all(|j| own[j] + i64::from(tri.bias[j]) >= 0)
+}
+
 /// [`fill`] one pixel at a time: its own varyings interpolated as a row (as the forward path
 /// interpolates a quad's lane) and turned into lanes at the end, its partners' derivative
 /// varyings written into their lanes as they come.
@@ -264,16 +274,15 @@ mod avx2 {
         g: usize,
         p: &mut Pixels<N>,
     ) {
-        let mut tris = [source(n - 1).0; 8];
+        let picked: [_; 8] = core::array::from_fn(|l| ((g + l).min(n - 1), source((g + l).min(n - 1))));
+        let tris = picked.map(|(_, (tri, _, _))| tri);
         let mut consts = [core::ptr::null::<f32>(); 8];
         let mut vertices = [core::ptr::null::<f32>(); 8];
         let (mut x, mut y) = ([0i32; 8], [0i32; 8]);
         let mut narrow = true;
-        for l in 0..8 {
-            let i = (g + l).min(n - 1);
-            let (tri, vary, fits) = source(i);
+        for (l, &(i, (tri, vary, fits))) in picked.iter().enumerate() {
             assert!(vary.len() >= 3 * S::VARYINGS, "a triangle's varyings are cut short");
-            (tris[l], x[l], y[l]) = (tri, p.x[i], p.y[i]);
+            (x[l], y[l]) = (p.x[i], p.y[i]);
             narrow &= fits;
             p.front[g + l] = tri.front;
             // The row of `z`, `inv_w`, `inv_area` and four more bytes of the triangle
@@ -430,15 +439,11 @@ mod tests {
                         near[t].0 + (rng.bits() % 5) as i32 - 2,
                         near[t].1 + (rng.bits() % 5) as i32 - 2,
                     );
-                    // Narrow where the pixel is covered and its and its partners' edge values
-                    // fit in `i32`, as the block walk promises: the others take the `i64` path.
-                    let own = fragment::pixel_edges(&tris[t], x, y);
-                    let [row, column] = fragment::partner_edges(&tris[t], own, x, y);
-                    let fits = [own, row, column].iter().flatten().all(|&e| i32::try_from(e).is_ok());
-                    let covered = (0..3).all(|j| own[j] + i64::from(tris[t].bias[j]) >= 0);
-                    if n % 2 == 0 || fits && covered {
+                    // Narrow pixels take the `i32` path, the others the `i64` one.
+                    let is = is_narrow(&tris[t], x, y);
+                    if n % 2 == 0 || is {
                         picks.push((t, x, y));
-                        narrow.push(fits && covered);
+                        narrow.push(is);
                     }
                 }
                 seen[usize::from(narrow.iter().all(|&n| n))] += 1;

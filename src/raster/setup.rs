@@ -38,7 +38,11 @@ const HALF: i64 = 1 << (super::SUBPIXEL_BITS - 1);
 /// kept in `i32`: a set-up triangle is 96 bytes, and the tiles, which read each one once per
 /// tile it touches, stream a third of the memory they would with `i64` steps and varyings
 /// inline (those live in [`Batch::vary`]).
+///
+/// `repr(C)`, `c` first: the shading pass's AVX2 gather reads a triangle's edges as words
+/// (`gather::avx2`), `c`'s low half, its high half, `da`, `db` (layout asserted below).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(C)]
 pub struct Edge {
     pub c: i64,
     da: i32,
@@ -118,6 +122,8 @@ const _: () = {
     assert!(offset_of!(Triangle, inv_area) == offset_of!(Triangle, z) + 24);
     assert!(offset_of!(Triangle, z) + 32 == size_of::<Triangle>());
     assert!(size_of::<Triangle>() == 96);
+    assert!(offset_of!(Triangle, edges) == 0 && size_of::<Edge>() == 16);
+    assert!(offset_of!(Edge, c) == 0 && offset_of!(Edge, da) == 8 && offset_of!(Edge, db) == 12);
 };
 
 /// Clips and sets up every triangle into one batch, in submission order (the naive oracle's
