@@ -287,20 +287,10 @@ pub fn lane_floats(e: &Lanes) -> LaneFloats {
 pub type Bary = [[f32; 4]; 3];
 
 /// Screen-space barycentrics and depth of each lane (z/w is affine in screen space): each
-/// lane's [`bary_depth`], computed four lanes at a time.
+/// lane's [`bary_depth`], computed four lanes at a time (in SSE2 registers on x86-64: `imp`).
 #[inline(always)]
 pub fn lane_depths(tri: &Triangle, e: &LaneFloats) -> (Bary, [f32; 4]) {
-    let mut b = [[0.0f32; 4]; 3];
-    for j in 0..3 {
-        for l in 0..4 {
-            b[j][l] = e[j][l] * tri.inv_area;
-        }
-    }
-    let mut z = [0.0f32; 4];
-    for l in 0..4 {
-        z[l] = b[0][l] * tri.z[0] + b[1][l] * tri.z[1] + b[2][l] * tri.z[2];
-    }
-    (b, z)
+    imp::lane_depths(tri, e)
 }
 
 /// The barycentrics and depth of one pixel from its three edge values (as floats).
@@ -339,29 +329,13 @@ pub fn partner_edges(tri: &Triangle, e: [i64; 3], x: i32, y: i32) -> [[i64; 3]; 
 }
 
 /// Perspective-correct varyings (interpolate attr/w and 1/w, divide), every varying at every
-/// lane, each lane's [`interpolate_lane`] computed four lanes at a time. `vary` is the
-/// triangle's ([`super::setup::Batch::vary_of`]).
+/// lane, each lane's [`interpolate_lane`] computed four lanes at a time (in SSE2 registers on
+/// x86-64: `imp`). `vary` is the triangle's ([`super::setup::Batch::vary_of`]).
 #[inline(always)]
 pub fn interpolate<S: Shader>(tri: &Triangle, vary: &[f32], bary: &Bary) -> Quad {
     let mut quad = Quad::zero();
     if S::VARYINGS > 0 {
-        let n = S::VARYINGS;
-        let v = [&vary[..n], &vary[n..2 * n], &vary[2 * n..3 * n]];
-        let mut p = [[0.0f32; 4]; 3];
-        for j in 0..3 {
-            for l in 0..4 {
-                p[j][l] = bary[j][l] * tri.inv_w[j];
-            }
-        }
-        let mut r = [0.0f32; 4];
-        for l in 0..4 {
-            r[l] = 1.0 / (p[0][l] + p[1][l] + p[2][l]);
-        }
-        for k in 0..n {
-            for l in 0..4 {
-                quad.vary[k][l] = (p[0][l] * v[0][k] + p[1][l] * v[1][k] + p[2][l] * v[2][k]) * r[l];
-            }
-        }
+        imp::interpolate(tri, &vary[..3 * S::VARYINGS], S::VARYINGS, bary, &mut quad);
     }
     quad
 }
@@ -467,6 +441,123 @@ pub fn shade_quad<S: Shader>(
     u64::from(mask.count_ones())
 }
 
+/// [`lane_depths`] and [`interpolate`] on x86-64: one SSE2 register per vertex's weights,
+/// per depth and per varying, every product and sum four lanes at once. Written as loops over
+/// arrays, LLVM's SLP vectoriser packed lanes of different edges together and spent more
+/// shuffles than arithmetic: a covered quad's depth took 67 instructions, 45 here, and Gouraud's
+/// tile stage 123.5 M instructions a frame, 101.0 M here. The same `×`, `+` and `÷` in the same
+/// order as `portable`, so the same bits.
+#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+mod imp {
+    use super::{Bary, LaneFloats, Quad, Triangle};
+    use core::arch::x86_64::{__m128, _mm_add_ps, _mm_div_ps, _mm_loadu_ps, _mm_mul_ps, _mm_set1_ps, _mm_storeu_ps};
+
+    // SAFETY (every `unsafe` block below): SSE2 register arithmetic, and loads and stores of
+    // four floats from and into `[f32; 4]` arrays; this module is compiled only where SSE2
+    // is enabled for the whole build.
+
+    #[inline(always)]
+    fn load(a: &[f32; 4]) -> __m128 {
+        // SAFETY: see the module comment.
+        unsafe { _mm_loadu_ps(a.as_ptr()) }
+    }
+
+    #[inline(always)]
+    fn store(a: &mut [f32; 4], v: __m128) {
+        // SAFETY: see the module comment.
+        unsafe { _mm_storeu_ps(a.as_mut_ptr(), v) }
+    }
+
+    #[inline(always)]
+    pub fn lane_depths(tri: &Triangle, e: &LaneFloats) -> (Bary, [f32; 4]) {
+        // SAFETY: see the module comment.
+        unsafe {
+            let ia = _mm_set1_ps(tri.inv_area);
+            let b = [0, 1, 2].map(|j| _mm_mul_ps(load(&e[j]), ia));
+            let z = _mm_add_ps(
+                _mm_add_ps(
+                    _mm_mul_ps(b[0], _mm_set1_ps(tri.z[0])),
+                    _mm_mul_ps(b[1], _mm_set1_ps(tri.z[1])),
+                ),
+                _mm_mul_ps(b[2], _mm_set1_ps(tri.z[2])),
+            );
+            let (mut bo, mut zo) = ([[0.0; 4]; 3], [0.0; 4]);
+            for j in 0..3 {
+                store(&mut bo[j], b[j]);
+            }
+            store(&mut zo, z);
+            (bo, zo)
+        }
+    }
+
+    #[inline(always)]
+    pub fn interpolate(tri: &Triangle, vary: &[f32], n: usize, bary: &Bary, quad: &mut Quad) {
+        let v = [&vary[..n], &vary[n..2 * n], &vary[2 * n..3 * n]];
+        // SAFETY: see the module comment.
+        unsafe {
+            let p = [0, 1, 2].map(|j| _mm_mul_ps(load(&bary[j]), _mm_set1_ps(tri.inv_w[j])));
+            let r = _mm_div_ps(_mm_set1_ps(1.0), _mm_add_ps(_mm_add_ps(p[0], p[1]), p[2]));
+            for k in 0..n {
+                let s = _mm_add_ps(
+                    _mm_add_ps(
+                        _mm_mul_ps(p[0], _mm_set1_ps(v[0][k])),
+                        _mm_mul_ps(p[1], _mm_set1_ps(v[1][k])),
+                    ),
+                    _mm_mul_ps(p[2], _mm_set1_ps(v[2][k])),
+                );
+                store(&mut quad.vary[k], _mm_mul_ps(s, r));
+            }
+        }
+    }
+}
+
+#[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+mod imp {
+    pub use super::portable::{interpolate, lane_depths};
+}
+
+/// [`lane_depths`] and [`interpolate`] lane by lane: what other targets run, and the
+/// reference of the tests.
+#[cfg_attr(all(target_arch = "x86_64", target_feature = "sse2"), allow(dead_code))]
+mod portable {
+    use super::{Bary, LaneFloats, Quad, Triangle};
+
+    #[inline(always)]
+    pub fn lane_depths(tri: &Triangle, e: &LaneFloats) -> (Bary, [f32; 4]) {
+        let mut b = [[0.0f32; 4]; 3];
+        for j in 0..3 {
+            for l in 0..4 {
+                b[j][l] = e[j][l] * tri.inv_area;
+            }
+        }
+        let mut z = [0.0f32; 4];
+        for l in 0..4 {
+            z[l] = b[0][l] * tri.z[0] + b[1][l] * tri.z[1] + b[2][l] * tri.z[2];
+        }
+        (b, z)
+    }
+
+    #[inline(always)]
+    pub fn interpolate(tri: &Triangle, vary: &[f32], n: usize, bary: &Bary, quad: &mut Quad) {
+        let v = [&vary[..n], &vary[n..2 * n], &vary[2 * n..3 * n]];
+        let mut p = [[0.0f32; 4]; 3];
+        for j in 0..3 {
+            for l in 0..4 {
+                p[j][l] = bary[j][l] * tri.inv_w[j];
+            }
+        }
+        let mut r = [0.0f32; 4];
+        for l in 0..4 {
+            r[l] = 1.0 / (p[0][l] + p[1][l] + p[2][l]);
+        }
+        for k in 0..n {
+            for l in 0..4 {
+                quad.vary[k][l] = (p[0][l] * v[0][k] + p[1][l] * v[1][k] + p[2][l] * v[2][k]) * r[l];
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -532,6 +623,47 @@ mod tests {
                 pixel_edges(&tri, x, y ^ 1),
                 "case {case}, column partner of ({x}, {y})"
             );
+        }
+    }
+
+    /// The SSE2 depths and interpolation (`imp`) equal the lane-by-lane loops (`portable`)
+    /// bit for bit, on random bits (NaN, ∞, subnormals and zeros of both signs among them)
+    /// and on ordinary triangles, for every varying count. A NaN is compared as NaN: Rust
+    /// leaves its sign and payload unspecified (LLVM may swap a product's operands), and
+    /// nothing downstream reads them.
+    #[test]
+    fn quad_arithmetic_equals_the_lane_by_lane_reference() {
+        let mut rng = XorShift32(0x1a2b_3c4d);
+        let pick = [0.0f32, -0.0, 1.0, -1.0, f32::INFINITY, f32::NAN, 1e-40, 3e38];
+        let mut value = |wild: bool| {
+            let b = rng.bits();
+            match b % 4 {
+                0 if wild => f32::from_bits(rng.bits()),
+                1 if wild => pick[(b >> 8) as usize % pick.len()],
+                _ => (rng.bits() % 2001) as f32 / 1000.0 - 1.0,
+            }
+        };
+        let bits = |a: &[[f32; 4]]| {
+            let canonical = |v: f32| if v.is_nan() { f32::NAN.to_bits() } else { v.to_bits() };
+            a.iter().flatten().map(|&v| canonical(v)).collect::<Vec<_>>()
+        };
+        for case in 0..20_000 {
+            let wild = case % 2 == 0;
+            let mut tri = Triangle::for_test([[0, 0], [256, 0], [0, 256]]);
+            tri.z = core::array::from_fn(|_| value(wild));
+            tri.inv_w = core::array::from_fn(|_| value(wild));
+            tri.inv_area = value(wild);
+            let e: LaneFloats = core::array::from_fn(|_| core::array::from_fn(|_| 1e3 * value(wild)));
+            let (b, z) = imp::lane_depths(&tri, &e);
+            let (pb, pz) = portable::lane_depths(&tri, &e);
+            assert_eq!(bits(&b), bits(&pb), "case {case}: barycentrics");
+            assert_eq!(bits(&[z]), bits(&[pz]), "case {case}: depths");
+            let n = 1 + case % MAX_VARYINGS;
+            let vary: Vec<f32> = (0..3 * n).map(|_| value(wild)).collect();
+            let (mut q, mut pq) = (Quad::zero(), Quad::zero());
+            imp::interpolate(&tri, &vary, n, &b, &mut q);
+            portable::interpolate(&tri, &vary, n, &b, &mut pq);
+            assert_eq!(bits(&q.vary), bits(&pq.vary), "case {case}: {n} varyings");
         }
     }
 }
