@@ -6,6 +6,7 @@
 //!          → fixed-point triangle setup         setup.rs  } fused, one chunk of triangles
 //!          → binning into tiles                 bin.rs    } per task, in parallel
 //!          → tiles in parallel, 2×2 quads       tile.rs   (naive.rs: the oracle, one bbox loop)
+//!            (hidden triangles skipped:          occlude.rs)
 //!            (deferred: visibility in 4×2 blocks  block.rs,
 //!             visible pixels gathered into lanes gather.rs)
 //!          → depth test, interpolation, shade   fragment.rs
@@ -30,6 +31,7 @@ pub mod clip;
 pub mod fragment;
 pub mod gather;
 pub mod naive;
+pub mod occlude;
 pub mod quad32;
 pub mod setup;
 pub mod step;

@@ -14,6 +14,7 @@ use super::bin::{Grid, TileRect};
 use super::block;
 use super::fragment::{self, LaneFloats, Pixels, Target};
 use super::gather;
+use super::occlude;
 use super::quad32;
 use super::setup::{Batch, Triangle};
 use super::step::{self, Step, Stepper, Stepper32};
@@ -180,8 +181,12 @@ fn render_tile<S: Shader>(shader: &S, batches: &[Batch], t: usize, rect: TileRec
     };
     for b in batches {
         for &i in &b.bins.lists[t] {
+            let (tri, bounds) = (&b.tris[i as usize], occlude::bounds(&b.tris[i as usize], rect));
+            if S::DEPTH_TEST && occlude::hidden(tri, sink.target, bounds) {
+                continue;
+            }
             sink.vary = b.vary_of(i as usize);
-            walk(&b.tris[i as usize], rect, &mut sink);
+            walk(tri, rect, bounds, &mut sink);
         }
     }
     sink.shaded
@@ -235,8 +240,12 @@ fn visibility(isa: Isa, batches: &[Batch], t: usize, rect: TileRect, target: &mu
         for &i in &b.bins.lists[t] {
             debug_assert!(i < 1 << TRI_BITS);
             let (tri, id) = (&b.tris[i as usize], (bi as u32) << TRI_BITS | i);
+            let bounds = occlude::bounds(tri, rect);
+            if occlude::hidden(tri, target, bounds) {
+                continue;
+            }
             if !block::visible(isa, tri, rect, target, ids, id | NARROW) {
-                walk(tri, rect, &mut Visible { target, ids, id });
+                walk(tri, rect, bounds, &mut Visible { target, ids, id });
             }
         }
     }
@@ -313,19 +322,14 @@ fn written(depth: &[f32], x0: i32, start: usize) -> impl Iterator<Item = (i32, u
     })
 }
 
-/// Walks the part of a triangle's bounding box inside `rect` in 2×2 quads, handing `sink` the
-/// top-left pixel, the edge values and the coverage mask of each quad that covers a pixel.
+/// Walks the part of a triangle's bounding box inside `rect` in 2×2 quads (`bounds`, from
+/// [`occlude::bounds`]), handing `sink` the top-left pixel, the edge values and the coverage
+/// mask of each quad that covers a pixel.
 ///
 /// The lanes are stepped in SSE2 registers (`step`): four `i32` lanes per edge where the
 /// walk's values fit, which is most walks, two `i64` lanes otherwise.
 #[inline]
-fn walk(tri: &Triangle, rect: TileRect, sink: &mut impl Quads) {
-    // Quads are aligned to even pixel coordinates everywhere, so tile origins (multiples of an
-    // even tile size) never split one.
-    let x0 = tri.x0.max(rect.x0) & !1;
-    let y0 = tri.y0.max(rect.y0) & !1;
-    let x1 = tri.x1.min(rect.x1 - 1);
-    let y1 = tri.y1.min(rect.y1 - 1);
+fn walk(tri: &Triangle, rect: TileRect, [x0, y0, x1, y1]: [i32; 4], sink: &mut impl Quads) {
     // The lanes the walk reaches: up to one past the last quad's left column and top row.
     // Most walks' lanes fit in `i32`, all four of an edge in one register.
     if step::fits_i32(tri, [x0, y0, (x1 & !1) + 1, (y1 & !1) + 1]) {

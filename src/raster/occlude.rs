@@ -1,0 +1,279 @@
+//! Whole-triangle occlusion: a triangle that cannot pass the LESS test at any pixel of its
+//! walk is skipped before the walk starts.
+//!
+//! On the bench scene most of a tile's triangles are hidden when they arrive: the sphere is
+//! drawn after the cloth that lies over it, and the cloth's folds after the cloth in front of
+//! them. Of a Gouraud frame's 59k walks, 41k shaded nothing and 36k were behind every depth
+//! already in their bounding box. Such a walk still paid its set-up, a mask test for each quad
+//! it visited and a depth for each quad it covered.
+//!
+//! The test is exact, so no image changes: a triangle is skipped only if its depth at every
+//! pixel it covers is provably at or behind the depth buffer there, so that the walk would
+//! have written nothing. Two steps decide it:
+//!
+//! * [`depth_floor`]: a lower bound on the depth the rasterizer computes at any covered pixel
+//!   (`fragment::lane_depths`, in floats, rounding included), from the vertex depths alone;
+//! * [`at_most`]: whether every depth in the buffer over the walk's pixels is at or below that
+//!   floor, read straight from the buffer, so nothing has to be kept up to date as triangles
+//!   are drawn (a hierarchical depth buffer would have to be). A row at a time, four depths an
+//!   instruction, with an answer at the first row that holds a nearer depth.
+//!
+//! On that frame the test skips 35k of the 59k walks, at about 100 instructions a walk; the
+//! tile stage went from 101.0 M to 78.4 M instructions (callgrind, 1 thread). The naive
+//! oracle has no such test, and the tiled images equal its images.
+
+use super::bin::TileRect;
+use super::fragment::Target;
+use super::setup::Triangle;
+
+/// Below this smallest vertex depth the floor is 0 (see [`depth_floor`]'s proof: the products
+/// may then be subnormal, and their absolute rounding error is not covered by the margin).
+const TINY: f32 = 1.0 / (1u128 << 100) as f32;
+
+/// The floor's relative margin below the smallest vertex depth, `32u` for the unit roundoff
+/// `u = 2^-24`: exact in f32.
+const MARGIN: f32 = 1.0 - 32.0 * (f32::EPSILON / 2.0);
+
+/// A number at or below the depth `fragment::lane_depths` gives `tri` at any pixel it covers,
+/// or −∞ where no bound is claimed (a vertex depth negative, infinite or NaN).
+///
+/// Why it holds, for vertex depths `z_j ≥ 0` with smallest `m`, and `u = 2^-24`. At a covered
+/// pixel the edge values are integers `E_j ≥ 0` (the fill-rule bias only removes pixels) whose
+/// sum is the triangle's integer area `A ≥ 1`. The rasterizer computes
+/// `b_j = fl(fl(E_j) · fl(1 / fl(A)))` and `z = fl(fl(b_0 z_0 + b_1 z_1) + b_2 z_2)` with each
+/// product rounded. Every operand is non-negative, so every rounding is relative, at most `u`,
+/// except that a product may fall below the normal range and lose up to `η = 2^-150` more.
+/// Then `Σ b_j ≥ (1 − u)³ / (1 + u) − 3η` and
+///
+/// ```text
+/// z ≥ (1 − u)² · ((1 − u) · m · Σ b_j − 3η) ≥ m · (1 − 8u) − 3η.
+/// ```
+///
+/// The floor is `fl(m · (1 − 32u)) ≤ m · (1 − 31u)`, below that bound by `23u · m ≥ 3η`
+/// once `m ≥ 2^-100`. For a smaller `m` the floor is 0, and `z`, a sum of non-negative
+/// products, is at least 0 (IEEE `−0 ≥ 0` too).
+#[inline(always)]
+pub fn depth_floor(tri: &Triangle) -> f32 {
+    let [a, b, c] = tri.z;
+    // False for NaN as well.
+    let bounded = |z: f32| (0.0..=f32::MAX).contains(&z);
+    if !(bounded(a) & bounded(b) & bounded(c)) {
+        return f32::NEG_INFINITY;
+    }
+    // No NaN is left, so the plain `<` minimum (`minss`) is `f32::min`.
+    let min = |p: f32, q: f32| if p < q { p } else { q };
+    let m = min(min(a, b), c);
+    if m < TINY { 0.0 } else { m * MARGIN }
+}
+
+/// Whether every depth in `target` over the rows `y0..=y1` and the columns `x0..=x1 | 1`
+/// (`x0` even, both inside the target's window) is at most `floor`; the answer comes as soon as
+/// a row holds a depth beyond it, which for a visible triangle is usually the first.
+///
+/// Each row is read four depths at a time and then two (rows are padded so that both fit).
+/// The depths are never NaN, so `>` decides.
+#[inline(always)]
+pub fn at_most(target: &Target<'_>, [x0, y0, x1, y1]: [i32; 4], floor: f32) -> bool {
+    debug_assert!(x0 % 2 == 0 && y0 <= y1 && x0 <= x1);
+    let n = ((x1 | 1) - x0 + 1) as usize;
+    let rows = (y1 - y0 + 1) as usize;
+    imp::at_most(target.depth, target.index(x0, y0), target.stride, [n, rows], floor)
+}
+
+/// Whether no pixel of `tri` in `bounds` (`[x0, y0, x1, y1]` as the walk takes it: `x0` even,
+/// inclusive, inside the window) can pass the LESS test against `target`: its
+/// [`depth_floor`] is at or behind every depth there, which are never NaN (a NaN never passes
+/// the test that writes them, and the clear is +∞).
+#[inline(always)]
+pub fn hidden(tri: &Triangle, target: &Target<'_>, bounds: [i32; 4]) -> bool {
+    let floor = depth_floor(tri);
+    floor > f32::NEG_INFINITY && at_most(target, bounds, floor)
+}
+
+/// The walk's bounds over `rect` ([`hidden`]'s and `tile::walk`'s), `x0` and `y0` made even so
+/// that quads are aligned alike everywhere (tile origins, multiples of an even tile size,
+/// never split one).
+#[inline(always)]
+pub fn bounds(tri: &Triangle, rect: TileRect) -> [i32; 4] {
+    [
+        tri.x0.max(rect.x0) & !1,
+        tri.y0.max(rect.y0) & !1,
+        tri.x1.min(rect.x1 - 1),
+        tri.y1.min(rect.y1 - 1),
+    ]
+}
+
+#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+mod imp {
+    use core::arch::x86_64::{
+        _mm_castsi128_ps, _mm_cmpgt_ps, _mm_loadl_epi64, _mm_loadu_ps, _mm_max_ps, _mm_movemask_ps, _mm_set1_ps,
+        _mm_unpacklo_epi64,
+    };
+
+    /// [`super::at_most`] over `rows` rows of `n` depths (even) from `depth[start]`, `stride`
+    /// apart: `maxps` four at a time, one `cmpgtps` and `movmskps` per row.
+    #[inline(always)]
+    pub fn at_most(depth: &[f32], start: usize, stride: usize, [n, rows]: [usize; 2], floor: f32) -> bool {
+        assert!(n % 2 == 0 && rows >= 1 && start + (rows - 1) * stride + n <= depth.len());
+        // SAFETY: SSE2 is enabled for the whole build. Row `r` is `depth[start + r·stride..][..n]`,
+        // inside `depth` by the assertion; each load reads 16 or (the last two) 8 bytes of it.
+        unsafe {
+            let (f, mut row) = (_mm_set1_ps(floor), depth.as_ptr().add(start));
+            let mut v = f;
+            for _ in 0..rows {
+                for c in 0..n / 4 {
+                    v = _mm_max_ps(v, _mm_loadu_ps(row.add(4 * c)));
+                }
+                if n % 4 != 0 {
+                    let pair = _mm_loadl_epi64(row.add(n - 2).cast());
+                    v = _mm_max_ps(v, _mm_castsi128_ps(_mm_unpacklo_epi64(pair, pair)));
+                }
+                if _mm_movemask_ps(_mm_cmpgt_ps(v, f)) != 0 {
+                    return false;
+                }
+                row = row.add(stride);
+            }
+            true
+        }
+    }
+}
+
+#[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+mod imp {
+    pub use super::portable::at_most;
+}
+
+/// [`imp::at_most`] one depth at a time: what other targets run, and the tests' reference
+/// (`<=` is `!(>)` here: the depths are never NaN, and neither is a claimed floor).
+#[cfg_attr(all(target_arch = "x86_64", target_feature = "sse2"), allow(dead_code))]
+mod portable {
+    #[inline(always)]
+    pub fn at_most(depth: &[f32], start: usize, stride: usize, [n, rows]: [usize; 2], floor: f32) -> bool {
+        (0..rows).all(|r| depth[start + r * stride..][..n].iter().all(|&d| d <= floor))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::xorshift::XorShift32;
+    use crate::raster::fragment::{self, LANE_DX, LANE_DY};
+
+    /// The floor is at or below the depth of every covered pixel of random triangles, of every
+    /// size (to the guard band's 2^28 sub-pixels), with vertex depths from 0 through the
+    /// subnormals to 1 and beyond, some of them equal: the bound the proof gives, checked on
+    /// the rasterizer's own arithmetic. The floor also comes within `2^-17` of the smallest
+    /// vertex depth, so that it rejects what it should.
+    #[test]
+    fn the_floor_is_below_every_covered_depth() {
+        let mut rng = XorShift32(0x0cc1_0de5);
+        let depths = [
+            0.0f32,
+            1e-45,
+            1e-39,
+            1e-31,
+            7.9e-31,
+            1e-20,
+            0.25,
+            0.5,
+            0.999_999_9,
+            1.0,
+            3.0,
+        ];
+        let mut covered = 0u64;
+        for case in 0..20_000 {
+            let scale = [4i64, 64, 4096, 1 << 16, 1 << 27][case % 5];
+            let r = |rng: &mut XorShift32| (rng.bits() % (2 * scale as u32)) as i64 - scale;
+            let v: [[i64; 2]; 3] = core::array::from_fn(|_| [r(&mut rng), r(&mut rng)]);
+            let mut tri = Triangle::for_test(v);
+            let mut z = || {
+                let b = rng.bits();
+                if b % 3 == 0 {
+                    depths[(b >> 4) as usize % depths.len()]
+                } else {
+                    f32::from_bits(rng.bits() % 0x3f80_0001)
+                }
+            };
+            tri.z = [z(), z(), z()];
+            let floor = depth_floor(&tri);
+            let m = tri.z[0].min(tri.z[1]).min(tri.z[2]);
+            assert!(
+                floor <= m && (m < TINY || floor >= m * (1.0 - 1.0 / 131_072.0)),
+                "case {case}"
+            );
+            // Quads at random points of the triangle (random convex weights of its vertices)
+            // and around them, where the coverage is.
+            for _ in 0..8 {
+                let w: [i64; 3] = core::array::from_fn(|_| i64::from(rng.bits() % 1024));
+                let total = (w[0] + w[1] + w[2]).max(1);
+                let at = |k: usize| ((w[0] * v[0][k] + w[1] * v[1][k] + w[2] * v[2][k]) / total).div_euclid(256);
+                let (qx, qy) = (at(0) as i32 & !1, at(1) as i32 & !1);
+                let e = fragment::edges_at(&tri, qx, qy);
+                let mask = fragment::coverage(&tri, &e);
+                let (_, zq) = fragment::lane_depths(&tri, &fragment::lane_floats(&e));
+                for l in 0..4 {
+                    if mask & (1 << l) != 0 {
+                        covered += 1;
+                        assert!(
+                            zq[l] >= floor || zq[l].is_nan(),
+                            "case {case}: depth {} at ({}, {}) below the floor {floor}",
+                            zq[l],
+                            qx + LANE_DX[l],
+                            qy + LANE_DY[l]
+                        );
+                    }
+                }
+            }
+        }
+        assert!(covered > 100_000, "only {covered} covered pixels tested");
+    }
+
+    /// A vertex depth that is negative, infinite or NaN claims no floor.
+    #[test]
+    fn odd_depths_claim_no_floor() {
+        let mut tri = Triangle::for_test([[0, 0], [2560, 0], [0, 2560]]);
+        for bad in [-1e-30f32, -0.5, f32::INFINITY, f32::NAN, f32::NEG_INFINITY] {
+            for k in 0..3 {
+                tri.z = [0.5; 3];
+                tri.z[k] = bad;
+                assert_eq!(depth_floor(&tri), f32::NEG_INFINITY, "z[{k}] = {bad}");
+            }
+        }
+        tri.z = [0.5, -0.0, 0.25];
+        assert_eq!(depth_floor(&tri), 0.0);
+    }
+
+    /// The SSE2 test is the one-by-one test, on windows of every even width and height with
+    /// depths at, just above and below the floor, zeros of both signs and +∞.
+    #[test]
+    fn at_most_is_the_depth_by_depth_test() {
+        let mut rng = XorShift32(0x3a9_b00b);
+        let pick = [
+            0.0f32,
+            -0.0,
+            0.5,
+            0.5f32.next_up(),
+            0.5f32.next_down(),
+            1.0,
+            f32::INFINITY,
+            1e-40,
+        ];
+        let (stride, mut both) = (26, [0; 2]);
+        for case in 0..20_000 {
+            let depth: Vec<f32> = (0..stride * 6)
+                .map(|_| pick[rng.bits() as usize % pick.len()])
+                .collect();
+            let (n, rows) = (2 * (1 + rng.bits() as usize % 12), 1 + rng.bits() as usize % 6);
+            let start = (rng.bits() as usize % (stride - n + 1)) + stride * (rng.bits() as usize % (7 - rows));
+            let floor = pick[case % pick.len()];
+            let a = imp::at_most(&depth, start, stride, [n, rows], floor);
+            assert_eq!(
+                a,
+                portable::at_most(&depth, start, stride, [n, rows], floor),
+                "case {case}"
+            );
+            both[a as usize] += 1;
+        }
+        assert!(both[0] > 1000 && both[1] > 1000, "{both:?}");
+    }
+}
