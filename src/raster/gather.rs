@@ -274,13 +274,21 @@ mod avx2 {
         g: usize,
         p: &mut Pixels<N>,
     ) {
-        let picked: [_; 8] = core::array::from_fn(|l| ((g + l).min(n - 1), source((g + l).min(n - 1))));
-        let tris = picked.map(|(_, (tri, _, _))| tri);
+        // A plain loop, not `array::from_fn`: LLVM left that closure out of line, and the
+        // pixels' sources went through memory (17.7 M instructions of a fabric frame).
+        let pixel = |l: usize| (g + l).min(n - 1);
+        let first = source(pixel(0));
+        let mut picked = [first; 8];
+        for l in 1..8 {
+            picked[l] = source(pixel(l));
+        }
+        let tris = picked.map(|(tri, _, _)| tri);
         let mut consts = [core::ptr::null::<f32>(); 8];
         let mut vertices = [core::ptr::null::<f32>(); 8];
         let (mut x, mut y) = ([0i32; 8], [0i32; 8]);
         let mut narrow = true;
-        for (l, &(i, (tri, vary, fits))) in picked.iter().enumerate() {
+        for (l, &(tri, vary, fits)) in picked.iter().enumerate() {
+            let i = pixel(l);
             assert!(vary.len() >= 3 * S::VARYINGS, "a triangle's varyings are cut short");
             (x[l], y[l]) = (p.x[i], p.y[i]);
             narrow &= fits;
