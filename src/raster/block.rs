@@ -51,7 +51,7 @@ mod avx2 {
         _mm256_castps256_ps128, _mm256_castsi256_ps, _mm256_castsi256_si128, _mm256_cmp_ps, _mm256_cmpeq_epi32,
         _mm256_cvtepi32_ps, _mm256_extractf128_ps, _mm256_extracti128_si256, _mm256_movemask_ps, _mm256_mul_ps,
         _mm256_or_si256, _mm256_set_epi32, _mm256_set_m128, _mm256_set_m128i, _mm256_set1_epi32, _mm256_set1_ps,
-        _mm256_sub_epi32,
+        _mm256_setzero_si256, _mm256_sub_epi32,
     };
 
     // SAFETY (every `unsafe` block but the loads and stores, which say why they are in
@@ -79,17 +79,28 @@ mod avx2 {
             // The offsets and steps wrap modulo 2^32 as in `step::Stepper32`: wherever a
             // lane's true value fits in `i32`, which the caller checked for every lane the walk
             // reads, the wrapped sum is that value.
-            let lanes = |i: usize| {
-                let (a, b) = (tri.edges[i].a(), tri.edges[i].b());
-                let w: [i32; 8] = core::array::from_fn(|l| {
-                    let (dx, dy) = ((l % 4) as i64, (l / 4) as i64);
-                    ((dx * a + dy * b) as i32).wrapping_add(bias[i])
-                });
-                unsafe { _mm256_set_epi32(w[7], w[6], w[5], w[4], w[3], w[2], w[1], w[0]) }
-            };
+            // Lane `l` is `dx·a + dy·b` with `dx = l % 4 = (l & 1) + 2·(l >> 1 & 1)` and
+            // `dy = l / 4`: `a`, `2a` and `b` each masked onto the lanes that take them. A
+            // plain loop: a closure here, left out of line, would lose this function's AVX2.
+            let mut lanes = [unsafe { _mm256_setzero_si256() }; 3];
+            for (i, lane) in lanes.iter_mut().enumerate() {
+                let (a, b) = (tri.edges[i].a() as i32, tri.edges[i].b() as i32);
+                *lane = unsafe {
+                    let one_a = _mm256_and_si256(_mm256_set1_epi32(a), _mm256_set_epi32(-1, 0, -1, 0, -1, 0, -1, 0));
+                    let two_a = _mm256_and_si256(
+                        _mm256_set1_epi32(a.wrapping_mul(2)),
+                        _mm256_set_epi32(-1, -1, 0, 0, -1, -1, 0, 0),
+                    );
+                    let one_b = _mm256_and_si256(_mm256_set1_epi32(b), _mm256_set_epi32(-1, -1, -1, -1, 0, 0, 0, 0));
+                    _mm256_add_epi32(
+                        _mm256_add_epi32(one_a, two_a),
+                        _mm256_add_epi32(one_b, _mm256_set1_epi32(bias[i])),
+                    )
+                };
+            }
             unsafe {
                 Blocks {
-                    lanes: core::array::from_fn(lanes),
+                    lanes,
                     bias: bias.map(|b| _mm256_set1_epi32(b)),
                     right: tri.edges.map(|e| _mm256_set1_epi32((4 * e.a()) as i32)),
                     down: tri.edges.map(|e| _mm256_set1_epi32((2 * e.b()) as i32)),
