@@ -7,6 +7,9 @@
 //! each pixel ends up showing, then every visible pixel is shaded once, in batches that fill the
 //! shader's SIMD lanes however small the triangles are. Both give the oracle's bits.
 //!
+//! Either way a triangle that cannot pass the depth test anywhere in its walk (behind every depth
+//! already there, [`occlude`]) is skipped before its walk.
+//!
 //! Every pixel is written by one task only, and no float is reduced across tasks, so the image
 //! is the same for any thread count and any (even) tile size.
 
@@ -181,7 +184,9 @@ fn render_tile<S: Shader>(shader: &S, batches: &[Batch], t: usize, rect: TileRec
     };
     for b in batches {
         for &i in &b.bins.lists[t] {
-            let (tri, bounds) = (&b.tris[i as usize], occlude::bounds(&b.tris[i as usize], rect));
+            let tri = &b.tris[i as usize];
+            let bounds = occlude::bounds(tri, rect);
+            // A triangle behind everything in its bounds would write nothing.
             if S::DEPTH_TEST && occlude::hidden(tri, sink.target, bounds) {
                 continue;
             }
