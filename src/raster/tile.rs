@@ -27,21 +27,32 @@ use crate::math::simd::Isa;
 use rayon::prelude::*;
 use std::sync::Mutex;
 
-/// One tile-sized colour and depth buffer per worker thread, kept by the caller from frame to
-/// frame: a tile is drawn into its worker's buffer and resolved straight into the image, so a
-/// frame allocates nothing per tile.
+/// One tile-sized colour and depth buffer per worker thread, and its deferred tiles' table of
+/// drawn triangles, kept by the caller from frame to frame: a tile is drawn into its worker's
+/// buffer and resolved straight into the image, so a frame allocates nothing per tile.
 #[derive(Default)]
 pub struct Scratch {
-    workers: Vec<Mutex<Buffers>>,
+    workers: Vec<Mutex<Worker>>,
+}
+
+/// A worker thread's tile buffers, and the allocation of its [`Drawn`] table (empty between
+/// tiles, so that it can hold any frame's triangles: [`recycle`]).
+struct Worker {
+    buf: Buffers,
+    drawn: Vec<Drawn<'static>>,
 }
 
 impl Scratch {
     fn prepare(&mut self, threads: usize) {
-        self.workers
-            .resize_with(threads.max(1), || Mutex::new(Buffers::new(0, 0, glam::Vec3::ZERO)));
+        self.workers.resize_with(threads.max(1), || {
+            Mutex::new(Worker {
+                buf: Buffers::new(0, 0, glam::Vec3::ZERO),
+                drawn: Vec::new(),
+            })
+        });
     }
 
-    fn worker(&self) -> std::sync::MutexGuard<'_, Buffers> {
+    fn worker(&self) -> std::sync::MutexGuard<'_, Worker> {
         let i = rayon::current_thread_index().unwrap_or(0) % self.workers.len();
         // A tile task runs no nested parallel work, so a worker never waits on its own slot;
         // a poisoned slot only means another frame panicked, and the buffer is reset anyway.
@@ -109,10 +120,11 @@ pub fn render<S: Shader>(
         .with_max_len(1)
         .map(|t| {
             let rect = grid.rect(t);
-            let mut buf = scratch.worker();
-            let shaded = render_tile(shader, batches, t, rect, &mut buf);
+            let mut worker = scratch.worker();
+            let Worker { buf, drawn } = &mut *worker;
+            let shaded = render_tile(shader, batches, t, rect, buf, drawn);
             let (w, stride) = (rect.width(), buf.stride);
-            let Buffers { color, depth, .. } = &mut *buf;
+            let Buffers { color, depth, .. } = buf;
             for y in 0..rect.height() {
                 let row = y * stride..y * stride + w;
                 let unwritten = uncleared::<S>().then(|| (&depth[row.clone()], shader.clear_color()));
@@ -142,18 +154,29 @@ const fn uncleared<S: Shader>() -> bool {
     S::DEPTH_TEST && matches!(S::BLEND, Blend::Replace)
 }
 
-/// A visible triangle's id in the visibility pass: its batch in the high bits, its index in
-/// the batch in the low ones, and [`NARROW`] on top. A batch holds at most `CHUNK` × 7
-/// triangles (a triangle clipped by all six planes has at most nine vertices), far below 2^20.
-const TRI_BITS: u32 = 20;
+/// A triangle a deferred tile walks, with its varyings: the visibility pass appends one for
+/// each triangle it walks, and a pixel's id is the index of its triangle's entry (and
+/// [`NARROW`]), so that the shading pass finds a pixel's triangle and varyings with one lookup.
+/// Through the batch and the triangle's index in it, it was three bounds-checked lookups and a
+/// product, ~50 instructions a pixel of the gather.
+type Drawn<'a> = (&'a Triangle, &'a [f32]);
+
+/// `v`'s allocation as an empty table of any lifetime: a worker keeps one from tile to tile,
+/// and from frame to frame, without holding on to a frame's triangles. `collect` reuses the
+/// buffer of a `vec::IntoIter` mapped to an element of the same size and alignment (the
+/// standard library's in-place iteration; the test `recycled_tables_keep_their_allocation`
+/// checks it), and the map is never called on an empty vector.
+fn recycle<'b>(mut v: Vec<Drawn<'_>>) -> Vec<Drawn<'b>> {
+    v.clear();
+    v.into_iter().map(|_| unreachable!("the table is empty")).collect()
+}
+
 /// Visible pixels shaded together in the deferred pass (at most 32: the mask is a `u32`).
 /// 32 measured faster than 16 (phong 24.0 → 22.2 ms per frame at 1 thread, fabric 36.1 →
 /// 34.6): each batch's fixed costs (its uniforms splatted into lanes, the calls into the
 /// model and `pow`) are shared by twice the pixels.
 pub const BATCH: usize = 32;
 const _: () = assert!(BATCH >= 1 && BATCH <= 32);
-/// More batches than the ids can name (over 8M input triangles) are drawn forward.
-const MAX_BATCHES: usize = 1 << (32 - TRI_BITS - 1);
 /// The top bit of an id: set where the block walk wrote it, which runs only where every edge
 /// value it reads fits in `i32` (`block::visible`). Its blocks hold each pixel it covers
 /// with the pixel's quad partners, so the shading pass may evaluate those in `i32` too
@@ -161,9 +184,18 @@ const MAX_BATCHES: usize = 1 << (32 - TRI_BITS - 1);
 const NARROW: u32 = 1 << 31;
 
 /// Draws tile `t`'s triangles into `buf` (row-major within the tile): the batches in order,
-/// each batch's list in order, which is submission order.
-fn render_tile<S: Shader>(shader: &S, batches: &[Batch], t: usize, rect: TileRect, buf: &mut Buffers) -> u64 {
-    let defer = deferred::<S>() && batches.len() <= MAX_BATCHES;
+/// each batch's list in order, which is submission order. `drawn` is the worker's table
+/// ([`Drawn`]), empty, and left empty.
+fn render_tile<S: Shader>(
+    shader: &S,
+    batches: &[Batch],
+    t: usize,
+    rect: TileRect,
+    buf: &mut Buffers,
+    drawn: &mut Vec<Drawn<'static>>,
+) -> u64 {
+    // A tile of more triangles than the ids can name (2^31) is drawn forward.
+    let defer = deferred::<S>() && batches.iter().map(|b| b.bins.lists[t].len()).sum::<usize>() < NARROW as usize;
     buf.reset(
         rect.width(),
         rect.height(),
@@ -173,8 +205,11 @@ fn render_tile<S: Shader>(shader: &S, batches: &[Batch], t: usize, rect: TileRec
     );
     let (mut target, ids) = buf.target(rect.x0, rect.y0);
     if defer {
-        visibility(shader.isa(), batches, t, rect, &mut target, ids);
-        return shade_visible(shader, batches, rect, &mut target, ids);
+        let mut table = recycle(core::mem::take(drawn));
+        visibility(shader.isa(), batches, t, rect, &mut target, ids, &mut table);
+        let shaded = shade_visible(shader, &table, rect, &mut target, ids);
+        *drawn = recycle(table);
+        return shaded;
     }
     let mut sink = Forward {
         shader,
@@ -240,15 +275,25 @@ impl Quads for Visible<'_, '_> {
 /// The visibility pass: the forward path's LESS depth test, recording which triangle passed
 /// last at each pixel instead of shading it. Walks in 4×2 blocks where they can run
 /// ([`block`]: with AVX2), in quads otherwise: the same depths and ids either way.
-fn visibility(isa: Isa, batches: &[Batch], t: usize, rect: TileRect, target: &mut Target<'_>, ids: &mut [u32]) {
-    for (bi, b) in batches.iter().enumerate() {
+fn visibility<'a>(
+    isa: Isa,
+    batches: &'a [Batch],
+    t: usize,
+    rect: TileRect,
+    target: &mut Target<'_>,
+    ids: &mut [u32],
+    drawn: &mut Vec<Drawn<'a>>,
+) {
+    for b in batches {
         for &i in &b.bins.lists[t] {
-            debug_assert!(i < 1 << TRI_BITS);
-            let (tri, id) = (&b.tris[i as usize], (bi as u32) << TRI_BITS | i);
+            let tri = &b.tris[i as usize];
             let bounds = occlude::bounds(tri, rect);
             if occlude::hidden(tri, target, bounds) {
                 continue;
             }
+            // Below `NARROW`: the tile has fewer triangles (`render_tile`).
+            let id = drawn.len() as u32;
+            drawn.push((tri, b.vary_of(i as usize)));
             if !block::visible(isa, tri, rect, target, ids, id | NARROW) {
                 walk(tri, rect, bounds, &mut Visible { target, ids, id });
             }
@@ -263,7 +308,7 @@ fn visibility(isa: Isa, batches: &[Batch], t: usize, rect: TileRect, target: &mu
 /// forward path interpolates that lane of the quad.
 fn shade_visible<S: Shader>(
     shader: &S,
-    batches: &[Batch],
+    drawn: &[Drawn<'_>],
     rect: TileRect,
     target: &mut Target<'_>,
     ids: &[u32],
@@ -272,7 +317,7 @@ fn shade_visible<S: Shader>(
     // Each pixel's index in the tile's buffers, from which its triangle's id is read.
     let mut at = [0usize; BATCH];
     let flush = |lanes: &mut Pixels<BATCH>, at: &[usize; BATCH], n: usize, color: &mut [glam::Vec3]| {
-        gather::fill::<S, BATCH>(shader.isa(), |i| source(batches, ids[at[i]]), n, lanes);
+        gather::fill::<S, BATCH>(shader.isa(), |i| source(drawn, ids[at[i]]), n, lanes);
         let c = shader.pixels(lanes, u32::MAX >> (32 - n));
         for k in 0..n {
             color[at[k]] = c[k];
@@ -298,15 +343,12 @@ fn shade_visible<S: Shader>(
     shaded
 }
 
-/// The triangle a visibility id names ([`TRI_BITS`]), its varyings, and whether the id is
-/// [`NARROW`].
+/// The triangle a visibility id names (its entry in the tile's [`Drawn`] table), its
+/// varyings, and whether the id is [`NARROW`].
 #[inline(always)]
-fn source(batches: &[Batch], id: u32) -> (&Triangle, &[f32], bool) {
-    let (b, i) = (
-        &batches[((id & !NARROW) >> TRI_BITS) as usize],
-        (id & ((1 << TRI_BITS) - 1)) as usize,
-    );
-    (&b.tris[i], b.vary_of(i), id & NARROW != 0)
+fn source<'a>(drawn: &[Drawn<'a>], id: u32) -> (&'a Triangle, &'a [f32], bool) {
+    let (tri, vary) = drawn[(id & !NARROW) as usize];
+    (tri, vary, id & NARROW != 0)
 }
 
 /// The pixels of a row that some triangle reached (the others' ids were never written), left
@@ -367,5 +409,24 @@ fn walk_with(step: &impl Step, tri: &Triangle, rect: TileRect, [x0, y0, x1, y1]:
         }
         row = step.down(&row);
         qy += 2;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A worker's table keeps its allocation through [`recycle`], so that deferred tiles
+    /// allocate nothing once the table has grown.
+    #[test]
+    fn recycled_tables_keep_their_allocation() {
+        let tri = Triangle::for_test([[0, 0], [256, 0], [0, 256]]);
+        let vary = [0.5f32; 6];
+        let mut table: Vec<Drawn<'_>> = Vec::with_capacity(100);
+        table.extend(core::iter::repeat_n((&tri, &vary[..]), 40));
+        let (at, capacity) = (table.as_ptr().cast::<u8>(), table.capacity());
+        let kept: Vec<Drawn<'static>> = recycle(table);
+        assert!(kept.is_empty());
+        assert_eq!((kept.as_ptr().cast::<u8>(), kept.capacity()), (at, capacity));
     }
 }
