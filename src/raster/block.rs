@@ -23,20 +23,28 @@ use super::fragment::Target;
 use super::setup::Triangle;
 use crate::math::simd::Isa;
 
-/// Walks `tri` over `rect` in 4×2 blocks, writing the depth and `id` of every pixel it covers
-/// that passes the LESS test. `false`, with nothing written, if the walk cannot run in blocks:
+/// Walks `tri` over `bounds` (the walk's rectangle inside `rect`, `tile::walk_bounds`) in 4×2
+/// blocks, writing the depth and `id` of every pixel it covers that passes the LESS test. `false`, with nothing written, if the walk cannot run in blocks:
 /// `isa` has no AVX2, or the walk's lane values do not all fit in `i32`.
 ///
 /// Every row of the buffers must have three pixels past the rectangle's last even column
 /// (`target::Buffers` pads them), for a block's 16-byte row accesses.
 #[inline(always)]
-pub fn visible(isa: Isa, tri: &Triangle, rect: TileRect, target: &mut Target<'_>, ids: &mut [u32], id: u32) -> bool {
+pub fn visible(
+    isa: Isa,
+    tri: &Triangle,
+    rect: TileRect,
+    bounds: [i32; 4],
+    target: &mut Target<'_>,
+    ids: &mut [u32],
+    id: u32,
+) -> bool {
     #[cfg(target_arch = "x86_64")]
     if isa.avx2() {
         // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
-        return unsafe { avx2::visible(tri, rect, target, ids, id) };
+        return unsafe { avx2::visible(tri, rect, bounds, target, ids, id) };
     }
-    let _ = (isa, tri, rect, target, ids, id);
+    let _ = (isa, tri, rect, bounds, target, ids, id);
     false
 }
 
@@ -173,12 +181,15 @@ mod avx2 {
 
     /// [`super::visible`] in AVX2.
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-    pub fn visible(tri: &Triangle, rect: TileRect, target: &mut Target<'_>, ids: &mut [u32], id: u32) -> bool {
-        // Blocks start at even columns and rows, as quads do (tile origins are even).
-        let x0 = tri.x0.max(rect.x0) & !1;
-        let y0 = tri.y0.max(rect.y0) & !1;
-        let x1 = tri.x1.min(rect.x1 - 1);
-        let y1 = tri.y1.min(rect.y1 - 1);
+    pub fn visible(
+        tri: &Triangle,
+        rect: TileRect,
+        [x0, y0, x1, y1]: [i32; 4],
+        target: &mut Target<'_>,
+        ids: &mut [u32],
+        id: u32,
+    ) -> bool {
+        // Blocks start at even columns and rows (`x0`, `y0`), as quads do.
         // The lanes the walk reads: up to its last block's right column and bottom row (the
         // steps past them wrap harmlessly, unread).
         let last_x = x0 + (x1 - x0) / 4 * 4;

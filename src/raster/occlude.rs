@@ -22,7 +22,6 @@
 //! tile stage went from 101.0 M to 78.4 M instructions (callgrind, 1 thread). The naive
 //! oracle has no such test, and the tiled images equal its images.
 
-use super::bin::TileRect;
 use super::fragment::Target;
 use super::setup::Triangle;
 
@@ -88,19 +87,6 @@ pub fn at_most(target: &Target<'_>, [x0, y0, x1, y1]: [i32; 4], floor: f32) -> b
 pub fn hidden(tri: &Triangle, target: &Target<'_>, bounds: [i32; 4]) -> bool {
     let floor = depth_floor(tri);
     floor > f32::NEG_INFINITY && at_most(target, bounds, floor)
-}
-
-/// The walk's bounds over `rect` ([`hidden`]'s and `tile::walk`'s), `x0` and `y0` made even so
-/// that quads are aligned alike everywhere (tile origins, multiples of an even tile size,
-/// never split one).
-#[inline(always)]
-pub fn bounds(tri: &Triangle, rect: TileRect) -> [i32; 4] {
-    [
-        tri.x0.max(rect.x0) & !1,
-        tri.y0.max(rect.y0) & !1,
-        tri.x1.min(rect.x1 - 1),
-        tri.y1.min(rect.y1 - 1),
-    ]
 }
 
 #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]

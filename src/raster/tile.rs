@@ -220,7 +220,7 @@ fn render_tile<S: Shader>(
     for b in batches {
         for &i in &b.bins.lists[t] {
             let tri = &b.tris[i as usize];
-            let bounds = occlude::bounds(tri, rect);
+            let bounds = walk_bounds(tri, rect);
             // A triangle behind everything in its bounds would write nothing.
             if S::DEPTH_TEST && occlude::hidden(tri, sink.target, bounds) {
                 continue;
@@ -287,14 +287,14 @@ fn visibility<'a>(
     for b in batches {
         for &i in &b.bins.lists[t] {
             let tri = &b.tris[i as usize];
-            let bounds = occlude::bounds(tri, rect);
+            let bounds = walk_bounds(tri, rect);
             if occlude::hidden(tri, target, bounds) {
                 continue;
             }
             // Below `NARROW`: the tile has fewer triangles (`render_tile`).
             let id = drawn.len() as u32;
             drawn.push((tri, b.vary_of(i as usize)));
-            if !block::visible(isa, tri, rect, target, ids, id | NARROW) {
+            if !block::visible(isa, tri, rect, bounds, target, ids, id | NARROW) {
                 walk(tri, rect, bounds, &mut Visible { target, ids, id });
             }
         }
@@ -369,8 +369,22 @@ fn written(depth: &[f32], x0: i32, start: usize) -> impl Iterator<Item = (i32, u
     })
 }
 
+/// The part of a triangle's bounding box inside `rect` that its walk covers (inclusive), `x0`
+/// and `y0` made even so that quads and blocks are aligned alike everywhere (tile origins,
+/// multiples of an even tile size, never split one): what [`walk`], `block::visible` and
+/// [`occlude::hidden`] take.
+#[inline(always)]
+fn walk_bounds(tri: &Triangle, rect: TileRect) -> [i32; 4] {
+    [
+        tri.x0.max(rect.x0) & !1,
+        tri.y0.max(rect.y0) & !1,
+        tri.x1.min(rect.x1 - 1),
+        tri.y1.min(rect.y1 - 1),
+    ]
+}
+
 /// Walks the part of a triangle's bounding box inside `rect` in 2×2 quads (`bounds`, from
-/// [`occlude::bounds`]), handing `sink` the top-left pixel, the edge values and the coverage
+/// [`walk_bounds`]), handing `sink` the top-left pixel, the edge values and the coverage
 /// mask of each quad that covers a pixel.
 ///
 /// The lanes are stepped in SSE2 registers (`step`): four `i32` lanes per edge where the
