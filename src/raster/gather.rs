@@ -98,11 +98,12 @@ mod avx2 {
     use super::super::setup::Triangle;
     use super::{MAX_VARYINGS, Shader};
     use core::arch::x86_64::{
-        __m256, __m256i, _mm256_add_epi32, _mm256_add_ps, _mm256_and_si256, _mm256_castps_si256, _mm256_cmpgt_epi32,
-        _mm256_cvtepi32_ps, _mm256_div_ps, _mm256_loadu_ps, _mm256_loadu_si256, _mm256_maskload_ps, _mm256_mul_ps,
-        _mm256_mullo_epi32, _mm256_permute2f128_ps, _mm256_set1_epi32, _mm256_set1_ps, _mm256_setr_epi32,
-        _mm256_setzero_ps, _mm256_setzero_si256, _mm256_shuffle_ps, _mm256_slli_epi32, _mm256_storeu_ps,
-        _mm256_sub_epi32, _mm256_unpackhi_ps, _mm256_unpacklo_ps, _mm256_xor_si256,
+        __m256, __m256i, _mm_cmpgt_epi32, _mm_loadu_ps, _mm_maskload_ps, _mm_set1_epi32, _mm_setr_epi32,
+        _mm256_add_epi32, _mm256_add_ps, _mm256_and_si256, _mm256_castps_si256, _mm256_castps128_ps256,
+        _mm256_cvtepi32_ps, _mm256_div_ps, _mm256_insertf128_ps, _mm256_loadu_ps, _mm256_loadu_si256, _mm256_mul_ps,
+        _mm256_mullo_epi32, _mm256_set1_epi32, _mm256_set1_ps, _mm256_setzero_ps, _mm256_setzero_si256,
+        _mm256_shuffle_ps, _mm256_slli_epi32, _mm256_storeu_ps, _mm256_sub_epi32, _mm256_unpackhi_ps,
+        _mm256_unpacklo_ps, _mm256_xor_si256,
     };
 
     // SAFETY (every `unsafe` block but the loads and stores, which say why they are in
@@ -126,65 +127,69 @@ mod avx2 {
     // target features unless it is inlined, and `array::from_fn`'s often are not, which turns
     // every intrinsic in them into a call. Helpers are `#[inline(always)]` functions instead.
 
-    /// Eight rows of eight floats as eight columns: `out[k]` lane `l` is `rows[l][k]`.
+    /// Four floats from each of eight rows as four registers of eight lanes: `out[i]` lane `l`
+    /// is `rows[l][i]`, the floats from `live` on (`1 ≤ live ≤ 4`) read as zeros.
+    ///
+    /// Four columns at a time, not eight: a chunk's registers are used as soon as they are
+    /// made, so the chunk, its sums and its weights stay in registers (eight columns of each
+    /// of three vertices, 24 registers, spilled), and twelve varyings (the fabric's) load
+    /// nothing they do not use.
+    ///
+    /// SAFETY: each `rows[l]` must point at `live` readable floats.
     #[inline(always)]
-    fn transpose(r: &[__m256; 8]) -> [__m256; 8] {
+    unsafe fn columns(rows: &[*const f32; 8], live: usize) -> [__m256; 4] {
         unsafe {
-            // a0 b0 a1 b1 | a4 b4 a5 b5 and a2 b2 a3 b3 | a6 b6 a7 b7, per pair of rows.
-            let (t0, t1) = (_mm256_unpacklo_ps(r[0], r[1]), _mm256_unpackhi_ps(r[0], r[1]));
-            let (t2, t3) = (_mm256_unpacklo_ps(r[2], r[3]), _mm256_unpackhi_ps(r[2], r[3]));
-            let (t4, t5) = (_mm256_unpacklo_ps(r[4], r[5]), _mm256_unpackhi_ps(r[4], r[5]));
-            let (t6, t7) = (_mm256_unpacklo_ps(r[6], r[7]), _mm256_unpackhi_ps(r[6], r[7]));
-            // Column c of four rows in the low half, c + 4 in the high.
-            let s0 = _mm256_shuffle_ps::<0x44>(t0, t2);
-            let s1 = _mm256_shuffle_ps::<0xee>(t0, t2);
-            let s2 = _mm256_shuffle_ps::<0x44>(t1, t3);
-            let s3 = _mm256_shuffle_ps::<0xee>(t1, t3);
-            let s4 = _mm256_shuffle_ps::<0x44>(t4, t6);
-            let s5 = _mm256_shuffle_ps::<0xee>(t4, t6);
-            let s6 = _mm256_shuffle_ps::<0x44>(t5, t7);
-            let s7 = _mm256_shuffle_ps::<0xee>(t5, t7);
+            let mask = _mm_cmpgt_epi32(_mm_set1_epi32(live as i32), _mm_setr_epi32(0, 1, 2, 3));
+            // Rows `l` and `l + 4` as the low and high halves of one register.
+            let mut pair = [_mm256_setzero_ps(); 4];
+            for l in 0..4 {
+                let (low, high) = if live >= 4 {
+                    (_mm_loadu_ps(rows[l]), _mm_loadu_ps(rows[l + 4]))
+                } else {
+                    (_mm_maskload_ps(rows[l], mask), _mm_maskload_ps(rows[l + 4], mask))
+                };
+                pair[l] = _mm256_insertf128_ps::<1>(_mm256_castps128_ps256(low), high);
+            }
+            // A 4×4 transpose in each half: a0 b0 a1 b1 and a2 b2 a3 b3 per pair of rows,
+            // then each column's four.
+            let (t0, t1) = (
+                _mm256_unpacklo_ps(pair[0], pair[1]),
+                _mm256_unpackhi_ps(pair[0], pair[1]),
+            );
+            let (t2, t3) = (
+                _mm256_unpacklo_ps(pair[2], pair[3]),
+                _mm256_unpackhi_ps(pair[2], pair[3]),
+            );
             [
-                _mm256_permute2f128_ps::<0x20>(s0, s4),
-                _mm256_permute2f128_ps::<0x20>(s1, s5),
-                _mm256_permute2f128_ps::<0x20>(s2, s6),
-                _mm256_permute2f128_ps::<0x20>(s3, s7),
-                _mm256_permute2f128_ps::<0x31>(s0, s4),
-                _mm256_permute2f128_ps::<0x31>(s1, s5),
-                _mm256_permute2f128_ps::<0x31>(s2, s6),
-                _mm256_permute2f128_ps::<0x31>(s3, s7),
+                _mm256_shuffle_ps::<0x44>(t0, t2),
+                _mm256_shuffle_ps::<0xee>(t0, t2),
+                _mm256_shuffle_ps::<0x44>(t1, t3),
+                _mm256_shuffle_ps::<0xee>(t1, t3),
             ]
         }
     }
 
-    /// Varyings `c..c + 8` of vertex `j` of each lane's triangle, as lanes.
-    ///
-    /// SAFETY: each `vertices[l]` must point at its triangle's `3 · S::VARYINGS` varyings.
-    /// The loads are rows, masked off (zeros) past `S::VARYINGS`, so none leaves them.
+    /// Each row pointer `by` floats on (computed without dereferencing; [`columns`] reads).
     #[inline(always)]
-    unsafe fn vertex<S: Shader>(vertices: &[*const f32; 8], j: usize, c: usize) -> [__m256; 8] {
-        unsafe {
-            let live = _mm256_cmpgt_epi32(
-                _mm256_set1_epi32((S::VARYINGS - c) as i32),
-                _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
-            );
-            let mut rows = [_mm256_setzero_ps(); 8];
-            for l in 0..8 {
-                let at = vertices[l].add(j * S::VARYINGS + c);
-                rows[l] = if c + 8 <= S::VARYINGS {
-                    _mm256_loadu_ps(at)
-                } else {
-                    _mm256_maskload_ps(at, live)
-                };
-            }
-            transpose(&rows)
+    fn offset(rows: &[*const f32; 8], by: usize) -> [*const f32; 8] {
+        let mut out = *rows;
+        for row in &mut out {
+            *row = row.wrapping_add(by);
         }
+        out
     }
 
-    /// One point's barycentrics `b = float(e)·inv_area`, perspective weights `p = b·inv_w`
-    /// and `r = 1 / ((p₀ + p₁) + p₂)`, from its three edge values per lane (as floats).
+    /// One point's perspective weights `pᵢ = bᵢ·inv_wᵢ` and `r = 1 / ((p₀ + p₁) + p₂)`, per
+    /// lane, and its barycentrics `bᵢ = float(eᵢ)·inv_area` (for the depth).
+    struct Point {
+        b: [__m256; 3],
+        p: [__m256; 3],
+        r: __m256,
+    }
+
+    /// [`Point`] from its three edge values per lane (as floats).
     #[inline(always)]
-    fn weights(e: &[__m256; 3], inv_area: __m256, inv_w: &[__m256; 3]) -> ([__m256; 3], [__m256; 3], __m256) {
+    fn weights(e: &[__m256; 3], inv_area: __m256, inv_w: &[__m256; 3]) -> Point {
         unsafe {
             let mut b = [_mm256_setzero_ps(); 3];
             let mut p = [_mm256_setzero_ps(); 3];
@@ -193,7 +198,7 @@ mod avx2 {
                 p[j] = _mm256_mul_ps(b[j], inv_w[j]);
             }
             let r = _mm256_div_ps(_mm256_set1_ps(1.0), _mm256_add_ps(_mm256_add_ps(p[0], p[1]), p[2]));
-            (b, p, r)
+            Point { b, p, r }
         }
     }
 
@@ -206,21 +211,6 @@ mod avx2 {
     #[inline(always)]
     fn narrow_edges(tris: &[&Triangle; 8], x: __m256i, y: __m256i) -> [[__m256; 3]; 3] {
         unsafe {
-            // Each triangle's first 64 bytes as two rows of eight words: edge 0's `c` (low,
-            // high), `da`, `db`, edge 1's the same; edge 2's, then the bounding box.
-            let mut rows = [[_mm256_setzero_ps(); 8]; 2];
-            for l in 0..8 {
-                let at = core::ptr::from_ref(tris[l]).cast::<__m256>();
-                // SAFETY: 64 of the triangle's 96 bytes.
-                rows[0][l] = _mm256_loadu_ps(at.cast());
-                rows[1][l] = _mm256_loadu_ps(at.add(1).cast());
-            }
-            let (low, high) = (transpose(&rows[0]), transpose(&rows[1]));
-            let edge = [
-                [low[0], low[2], low[3]],
-                [low[4], low[6], low[7]],
-                [high[0], high[2], high[3]],
-            ];
             // Towards a partner on the right (even x) +a, on the left −a: (a ^ m) − m with m
             // all ones where x is odd; the same with y and b.
             let one = _mm256_set1_epi32(1);
@@ -228,9 +218,16 @@ mod avx2 {
             let my = _mm256_sub_epi32(_mm256_setzero_si256(), _mm256_and_si256(y, one));
             let mut out = [[_mm256_setzero_ps(); 3]; 3];
             for j in 0..3 {
-                let c = _mm256_castps_si256(edge[j][0]);
-                let a = _mm256_slli_epi32::<8>(_mm256_castps_si256(edge[j][1]));
-                let b = _mm256_slli_epi32::<8>(_mm256_castps_si256(edge[j][2]));
+                let mut rows = [core::ptr::null::<f32>(); 8];
+                for l in 0..8 {
+                    rows[l] = core::ptr::from_ref(&tris[l].edges[j]).cast();
+                }
+                // SAFETY: an edge is four words (`Triangle`'s layout assertions): `c` (low,
+                // high), `da`, `db`.
+                let [c, _, a, b] = columns(&rows, 4);
+                let c = _mm256_castps_si256(c);
+                let a = _mm256_slli_epi32::<8>(_mm256_castps_si256(a));
+                let b = _mm256_slli_epi32::<8>(_mm256_castps_si256(b));
                 let e = _mm256_add_epi32(_mm256_add_epi32(_mm256_mullo_epi32(a, x), _mm256_mullo_epi32(b, y)), c);
                 let row = _mm256_add_epi32(e, _mm256_sub_epi32(_mm256_xor_si256(a, mx), mx));
                 let column = _mm256_add_epi32(e, _mm256_sub_epi32(_mm256_xor_si256(b, my), my));
@@ -242,19 +239,13 @@ mod avx2 {
         }
     }
 
-    /// `((w₀·v₀ + w₁·v₁) + w₂·v₂)·r`: a varying at a point, or with the vertices' `z` for
-    /// `w` and `r = 1`, its depth.
+    /// `acc + w·v`, or `w·v` at the first vertex: `(w₀·v₀ + w₁·v₁) + w₂·v₂` summed a vertex
+    /// at a time, in that order, so the same bits as the sum written out.
     #[inline(always)]
-    fn interpolate(v: [__m256; 3], w: &[__m256; 3], r: Option<__m256>) -> __m256 {
+    fn term(acc: __m256, w: __m256, v: __m256, first: bool) -> __m256 {
         unsafe {
-            let sum = _mm256_add_ps(
-                _mm256_add_ps(_mm256_mul_ps(w[0], v[0]), _mm256_mul_ps(w[1], v[1])),
-                _mm256_mul_ps(w[2], v[2]),
-            );
-            match r {
-                Some(r) => _mm256_mul_ps(sum, r),
-                None => sum,
-            }
+            let t = _mm256_mul_ps(w, v);
+            if first { t } else { _mm256_add_ps(acc, t) }
         }
     }
 
@@ -264,6 +255,48 @@ mod avx2 {
         assert!(g + 8 <= N);
         // SAFETY: eight floats in bounds, checked just above.
         unsafe { _mm256_storeu_ps(to.as_mut_ptr().add(g), v) }
+    }
+
+    /// Varyings `4·Q ..` (four, or those left below `S::VARYINGS`) at each lane's pixel
+    /// (`at[0]`), and the derivative ones at its row and column partners (`at[1]`, `at[2]`),
+    /// stored into lanes `g..g + 8`: `((p₀·v₀ + p₁·v₁) + p₂·v₂)·r`.
+    ///
+    /// SAFETY: each `vertices[l]` must point at its triangle's `3 · S::VARYINGS` varyings.
+    #[inline(always)]
+    unsafe fn quartet<S: Shader, const Q: usize, const N: usize>(
+        vertices: &[*const f32; 8],
+        at: &[Point; 3],
+        g: usize,
+        p: &mut Pixels<N>,
+    ) {
+        let c = 4 * Q;
+        if c >= S::VARYINGS {
+            return;
+        }
+        let live = (S::VARYINGS - c).min(4);
+        let zero = unsafe { _mm256_setzero_ps() };
+        let (mut own, mut row, mut column) = ([zero; 4], [zero; 4], [zero; 4]);
+        for j in 0..3 {
+            // SAFETY: varyings `c..c + live` of vertex `j`, inside the triangle's.
+            let v = unsafe { columns(&offset(vertices, j * S::VARYINGS + c), live) };
+            for i in 0..live {
+                own[i] = term(own[i], at[0].p[j], v[i], j == 0);
+                if S::DERIVATIVES.contains(&(c + i)) {
+                    row[i] = term(row[i], at[1].p[j], v[i], j == 0);
+                    column[i] = term(column[i], at[2].p[j], v[i], j == 0);
+                }
+            }
+        }
+        for i in 0..live {
+            let k = c + i;
+            unsafe {
+                store(&mut p.vary[k], g, _mm256_mul_ps(own[i], at[0].r));
+                if S::DERIVATIVES.contains(&k) {
+                    store(&mut p.row[k], g, _mm256_mul_ps(row[i], at[1].r));
+                    store(&mut p.column[k], g, _mm256_mul_ps(column[i], at[2].r));
+                }
+            }
+        }
     }
 
     /// Pixels `g..g + 8` of the batch (the last valid one again where they pass `n`).
@@ -295,12 +328,10 @@ mod avx2 {
             p.front[g + l] = tri.front;
             // The row of `z`, `inv_w`, `inv_area` and four more bytes of the triangle
             // (`setup::Triangle`'s layout), through a pointer to the whole triangle.
-            consts[l] = unsafe {
-                core::ptr::from_ref(tri)
-                    .cast::<u8>()
-                    .add(core::mem::offset_of!(Triangle, z))
-                    .cast::<f32>()
-            };
+            consts[l] = core::ptr::from_ref(tri)
+                .cast::<u8>()
+                .wrapping_add(core::mem::offset_of!(Triangle, z))
+                .cast::<f32>();
             vertices[l] = vary.as_ptr();
         }
         let edges = if narrow {
@@ -331,44 +362,27 @@ mod avx2 {
             }
             v
         };
-        let mut rows = [unsafe { _mm256_setzero_ps() }; 8];
-        for l in 0..8 {
-            // SAFETY: 32 bytes inside the triangle (`Triangle`'s layout assertions).
-            rows[l] = unsafe { _mm256_loadu_ps(consts[l]) };
-        }
-        let [z0, z1, z2, w0, w1, w2, inv_area, _] = transpose(&rows);
+        // SAFETY: 32 bytes inside each triangle (`Triangle`'s layout assertions).
+        let ([z0, z1, z2, w0], [w1, w2, inv_area, _]) =
+            unsafe { (columns(&consts, 4), columns(&offset(&consts, 4), 4)) };
         let inv_w = [w0, w1, w2];
-        let (b, own, r) = weights(&edges[0], inv_area, &inv_w);
-        store(&mut p.depth, g, interpolate([z0, z1, z2], &b, None));
-        let (_, row, r_row) = weights(&edges[1], inv_area, &inv_w);
-        let (_, column, r_column) = weights(&edges[2], inv_area, &inv_w);
-        // Chunks of eight varyings, unrolled (constant trip counts) so that every lane stays
-        // in registers and the derivative test is resolved at compile time.
-        for chunk in 0..MAX_VARYINGS / 8 {
-            let c = 8 * chunk;
-            if c >= S::VARYINGS {
-                break;
-            }
-            // SAFETY: `vertices` point at each triangle's varyings, asserted long enough.
-            let v = unsafe {
-                [
-                    vertex::<S>(&vertices, 0, c),
-                    vertex::<S>(&vertices, 1, c),
-                    vertex::<S>(&vertices, 2, c),
-                ]
-            };
-            for kk in 0..8 {
-                let k = c + kk;
-                if k >= S::VARYINGS {
-                    break;
-                }
-                let v = [v[0][kk], v[1][kk], v[2][kk]];
-                store(&mut p.vary[k], g, interpolate(v, &own, Some(r)));
-                if S::DERIVATIVES.contains(&k) {
-                    store(&mut p.row[k], g, interpolate(v, &row, Some(r_row)));
-                    store(&mut p.column[k], g, interpolate(v, &column, Some(r_column)));
-                }
-            }
+        let at = [
+            weights(&edges[0], inv_area, &inv_w),
+            weights(&edges[1], inv_area, &inv_w),
+            weights(&edges[2], inv_area, &inv_w),
+        ];
+        // `(b₀·z₀ + b₁·z₁) + b₂·z₂`, `fragment::bary_depth`'s sum.
+        let b = &at[0].b;
+        let first = term(unsafe { _mm256_setzero_ps() }, b[0], z0, true);
+        store(&mut p.depth, g, term(term(first, b[1], z1, false), b[2], z2, false));
+        // One call per four varyings, so that each call's count is known when it is compiled.
+        const { assert!(MAX_VARYINGS <= 16) };
+        // SAFETY: `vertices` point at each triangle's varyings, asserted long enough.
+        unsafe {
+            quartet::<S, 0, N>(&vertices, &at, g, p);
+            quartet::<S, 1, N>(&vertices, &at, g, p);
+            quartet::<S, 2, N>(&vertices, &at, g, p);
+            quartet::<S, 3, N>(&vertices, &at, g, p);
         }
     }
 }
