@@ -13,8 +13,9 @@
 //!
 //! Evaluating that rule fast, and still exactly: the top 16 bits of a positive f32 below 1 (its
 //! exponent and 7 mantissa bits) pick one of 16,256 buckets, each a range of floats 0.8% wide;
-//! a table gives the code at the bucket's first float, and since no bucket holds more than two
-//! thresholds (checked when the table is built), two comparisons finish the count. The plain
+//! no bucket holds more than one threshold (checked when the table is built), so a table of the
+//! code at each bucket's first float and the bucket's threshold, if any, finishes the count
+//! with one comparison. The plain
 //! binary search over the thresholds, [`encode_channel_reference`], is the definition the fast
 //! path is tested against. Debug views, whose values are already display values, use
 //! [`encode_direct`] instead.
@@ -57,33 +58,43 @@ fn thresholds() -> &'static [f32; 256] {
 /// Buckets: positive floats below 1.0 have `bits >> 16` below this.
 const BUCKETS: usize = (0x3f80_0000u32 >> 16) as usize;
 
-/// The thresholds and, per bucket, the code of the bucket's first float.
+/// Per bucket, one word: `code << 17 | low`. `code` is the code of the bucket's first float;
+/// `low` is the low 16 bits of the one threshold inside the bucket, or `1 << 16` if there is
+/// none. No bucket holds two (checked when the table is built: consecutive thresholds are at
+/// least 1.5 buckets apart), so a value's code is `code`, plus one if its own low 16 bits reach
+/// `low`: within a bucket the top 16 bits are the same, and positive floats order as their
+/// bits. One table read and an integer comparison, with nothing read after it.
+///
+/// One more bucket than [`BUCKETS`]: the one of 1.0, where every value at or above 1 is
+/// clamped, with code 255 and no threshold.
 struct Tables {
-    /// [`thresholds`] and a last entry of +∞, so that the count may look one past `T_255`.
-    t: [f32; 257],
-    /// One more bucket than [`BUCKETS`]: the one of 1.0, where every value at or above 1 is
-    /// clamped, with code 255. Then three bytes of padding, so that a 4-byte gather at any
-    /// bucket stays inside ([`encode_slice`]).
-    first: Box<[u8; BUCKETS + 4]>,
+    bucket: Box<[u32; BUCKETS + 1]>,
 }
+
+/// `low` of a bucket without a threshold: above every float's low 16 bits.
+const NONE: u32 = 1 << 16;
 
 fn tables() -> &'static Tables {
     static TABLES: OnceLock<Tables> = OnceLock::new();
     TABLES.get_or_init(|| {
-        let mut t = [f32::INFINITY; 257];
-        t[..256].copy_from_slice(thresholds());
-        let mut first = Box::new([0u8; BUCKETS + 4]);
-        for (b, code) in first[..=BUCKETS].iter_mut().enumerate() {
-            *code = encode_with(thresholds(), f32::from_bits((b as u32) << 16));
+        let t = thresholds();
+        let mut bucket = Box::new([0u32; BUCKETS + 1]);
+        for (b, word) in bucket.iter_mut().enumerate() {
+            let b = b as u32;
+            let code = encode_with(t, f32::from_bits(b << 16));
+            // The first threshold after the bucket's first float, if it is inside the bucket.
+            let next = t.get(usize::from(code) + 1).map(|n| n.to_bits());
+            let low = match next {
+                Some(n) if n >> 16 == b => n & 0xffff,
+                _ => NONE,
+            };
+            if b < BUCKETS as u32 {
+                let last = encode_with(t, f32::from_bits(b << 16 | 0xffff));
+                assert!(last - code <= 1, "bucket {b} holds more than one threshold");
+            }
+            *word = u32::from(code) << 17 | low;
         }
-        for (b, &code) in first[..BUCKETS].iter().enumerate() {
-            let last = f32::from_bits(((b as u32) << 16) | 0xffff);
-            assert!(
-                encode_with(thresholds(), last) - code <= 2,
-                "bucket {b} holds more than two thresholds"
-            );
-        }
-        Tables { t, first }
+        Tables { bucket }
     })
 }
 
@@ -99,23 +110,19 @@ pub fn encode_channel(c: f32) -> u8 {
 fn encode_fast(tab: &Tables, c: f32) -> u8 {
     // `max` returns the other operand for NaN, so NaN and the negatives become a zero (of
     // either sign: the mask clears it); everything from 1.0 up, +∞ included, becomes 1.0,
-    // whose bucket has code 255 and whose next threshold is +∞.
+    // whose bucket has code 255 and no threshold.
     const ONE: u32 = 0x3f80_0000;
     let bits = (c.max(0.0).to_bits() & 0x7fff_ffff).min(ONE);
-    let x = f32::from_bits(bits);
-    let k = tab.first[(bits >> 16) as usize] as usize;
-    // At most two thresholds follow within the bucket (checked when the table is built).
-    let k = k + (x >= tab.t[k + 1]) as usize;
-    (k + (x >= tab.t[k + 1]) as usize) as u8
+    let word = tab.bucket[(bits >> 16) as usize];
+    ((word >> 17) + u32::from(bits & 0xffff >= word & 0x1_ffff)) as u8
 }
 
 /// [`encode_channel`] of each value of `src` into the byte of `dst` at the same index: a row
 /// of RGB floats becomes its RGB bytes. Lengths must match.
 ///
-/// With AVX2 ([`Isa::avx2`]) eight values at a time: the clamp in vector registers and the
-/// three table reads as gathers (the bucket's code, then the next threshold, twice), which
-/// per channel replaces three dependent scalar loads and a dozen instructions. The same
-/// reads and comparisons as [`encode_channel`], so the same bytes.
+/// With AVX2 ([`Isa::avx2`]) eight values at a time: the clamp, the comparison and the packing
+/// in vector registers, the table read a gather. The same read and comparison as
+/// [`encode_channel`], so the same bytes.
 pub fn encode_slice(isa: Isa, src: &[f32], dst: &mut [u8]) {
     assert_eq!(src.len(), dst.len(), "encode_slice: one byte per value");
     let tab = tables();
@@ -135,22 +142,20 @@ pub fn encode_slice(isa: Isa, src: &[f32], dst: &mut [u8]) {
 #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
 fn encode_slice_avx2(tab: &Tables, src: &[f32], dst: &mut [u8]) {
     use core::arch::x86_64::{
-        __m128i, _CMP_GE_OQ, _mm_storel_epi64, _mm_unpacklo_epi32, _mm256_and_si256, _mm256_castps_si256,
-        _mm256_castsi256_ps, _mm256_castsi256_si128, _mm256_cmp_ps, _mm256_extracti128_si256, _mm256_i32gather_epi32,
-        _mm256_i32gather_ps, _mm256_loadu_ps, _mm256_max_ps, _mm256_min_epi32, _mm256_packus_epi16,
-        _mm256_packus_epi32, _mm256_set1_epi32, _mm256_setzero_ps, _mm256_srli_epi32, _mm256_sub_epi32,
+        __m128i, _mm_storel_epi64, _mm_unpacklo_epi32, _mm256_add_epi32, _mm256_and_si256, _mm256_castps_si256,
+        _mm256_castsi256_si128, _mm256_cmpgt_epi32, _mm256_extracti128_si256, _mm256_i32gather_epi32, _mm256_loadu_ps,
+        _mm256_max_ps, _mm256_min_epi32, _mm256_packus_epi16, _mm256_packus_epi32, _mm256_set1_epi32,
+        _mm256_setzero_ps, _mm256_srli_epi32, _mm256_sub_epi32,
     };
     let n = src.len() / 8 * 8;
-    let (first, next) = (tab.first.as_ptr().cast::<i32>(), tab.t[1..].as_ptr());
+    let words = tab.bucket.as_ptr().cast::<i32>();
     for i in (0..n).step_by(8) {
         // SAFETY: `i + 8 ≤ n ≤ src.len() = dst.len()`, so the load reads `src[i..i + 8]` and
-        // the store writes `dst[i..i + 8]`. Gathers: a bucket is at most `BUCKETS` (the bits
-        // are clamped to 1.0's), and `first` has three bytes past it for the 4-byte read; a
-        // code is at most 255 before each step, so `next` (`t[1..]`, 256 floats) is read at
-        // most at 255.
+        // the store writes `dst[i..i + 8]`. The gather: a bucket is at most `BUCKETS` (the
+        // bits are clamped to 1.0's), the table's last word.
         unsafe {
-            // encode_fast: clamp in the bits, then the bucket's code and two comparisons. `max`
-            // returns its second operand (0) for NaN, as `f32::max` does here.
+            // encode_fast: clamp in the bits, then the bucket's word. `max` returns its second
+            // operand (0) for NaN, as `f32::max` does here.
             let bits = _mm256_min_epi32(
                 _mm256_and_si256(
                     _mm256_castps_si256(_mm256_max_ps(_mm256_loadu_ps(src.as_ptr().add(i)), _mm256_setzero_ps())),
@@ -158,20 +163,12 @@ fn encode_slice_avx2(tab: &Tables, src: &[f32], dst: &mut [u8]) {
                 ),
                 _mm256_set1_epi32(0x3f80_0000),
             );
-            let x = _mm256_castsi256_ps(bits);
-            let k = _mm256_and_si256(
-                _mm256_i32gather_epi32::<1>(first, _mm256_srli_epi32::<16>(bits)),
-                _mm256_set1_epi32(0xff),
-            );
-            // A true comparison is all ones, −1: subtracting it counts the threshold.
-            let k = _mm256_sub_epi32(
-                k,
-                _mm256_castps_si256(_mm256_cmp_ps::<_CMP_GE_OQ>(x, _mm256_i32gather_ps::<4>(next, k))),
-            );
-            let k = _mm256_sub_epi32(
-                k,
-                _mm256_castps_si256(_mm256_cmp_ps::<_CMP_GE_OQ>(x, _mm256_i32gather_ps::<4>(next, k))),
-            );
+            let word = _mm256_i32gather_epi32::<4>(words, _mm256_srli_epi32::<16>(bits));
+            // `low ≤ own` as `own + 1 > low` (both below 2^17, so the signed comparison is
+            // the unsigned one), all ones, −1, where true: subtracting it counts the threshold.
+            let own = _mm256_add_epi32(_mm256_and_si256(bits, _mm256_set1_epi32(0xffff)), _mm256_set1_epi32(1));
+            let low = _mm256_and_si256(word, _mm256_set1_epi32(0x1_ffff));
+            let k = _mm256_sub_epi32(_mm256_srli_epi32::<17>(word), _mm256_cmpgt_epi32(own, low));
             // Eight codes (each ≤ 255) to eight bytes: the packs work within 128-bit halves.
             let b = _mm256_packus_epi16(_mm256_packus_epi32(k, k), _mm256_packus_epi32(k, k));
             let out = _mm_unpacklo_epi32(_mm256_castsi256_si128(b), _mm256_extracti128_si256::<1>(b));

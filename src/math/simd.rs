@@ -8,7 +8,7 @@
 //! model they call ([`crate::fabric::model::Model::points_in`]),
 //! Phong's batches and Gouraud's 8 vertices ([`crate::shade::blinn_phong`]), `pow`
 //! ([`super::pow::pow_lanes_avx2`]), and the sRGB encoding of a run of pixels
-//! ([`crate::color::encode_slice`], whose table reads are gathers in AVX2), and the
+//! ([`crate::color::encode_slice`], whose table read is a gather in AVX2), and the
 //! visibility pass's walk in 4×2 blocks ([`crate::raster::block`]), one call per triangle,
 //! and the shading pass's gather of a batch of visible pixels into lanes
 //! ([`crate::raster::gather`]); the rasterizer learns the set from
