@@ -285,7 +285,9 @@ fn visibility<'a>(
     drawn: &mut Vec<Drawn<'a>>,
 ) {
     for b in batches {
-        for &i in &b.bins.lists[t] {
+        let list = &b.bins.lists[t];
+        for (j, &i) in list.iter().enumerate() {
+            prefetch(b, list, j);
             let tri = &b.tris[i as usize];
             let bounds = walk_bounds(tri, rect);
             if occlude::hidden(tri, target, bounds) {
@@ -293,7 +295,10 @@ fn visibility<'a>(
             }
             // Below `NARROW`: the tile has fewer triangles (`render_tile`).
             let id = drawn.len() as u32;
-            drawn.push((tri, b.vary_of(i as usize)));
+            let vary = b.vary_of(i as usize);
+            // The shading pass reads them after the whole visibility pass.
+            prefetch_lines(vary);
+            drawn.push((tri, vary));
             if !block::visible(isa, tri, rect, bounds, target, ids, id | NARROW) {
                 walk(tri, rect, bounds, &mut Visible { target, ids, id });
             }
@@ -367,6 +372,40 @@ fn written(depth: &[f32], x0: i32, start: usize) -> impl Iterator<Item = (i32, u
             })
         })
     })
+}
+
+/// How far down a tile's list [`prefetch`] reaches: a walk takes a few hundred cycles, a
+/// triangle from memory about as long.
+const AHEAD: usize = 4;
+
+/// Starts loading the triangle [`AHEAD`] entries after entry `j` of a tile's `list`, so that
+/// it is in the cache when its turn comes. A tile's triangles are scattered through the batch
+/// (4.6 MB of them on the bench scene, against a 1 MB L2), and in the visibility pass the
+/// first read of each, its bounding box, was the slowest instruction (perf: a fifth of the
+/// pass's samples). The forward path measured no faster for it, and does without.
+#[inline(always)]
+fn prefetch(b: &Batch, list: &[u32], j: usize) {
+    if let Some(tri) = list.get(j + AHEAD).and_then(|&i| b.tris.get(i as usize)) {
+        prefetch_lines(core::slice::from_ref(tri));
+    }
+}
+
+/// Starts loading every cache line of `v`. A hint only: nothing is read, nothing can fault,
+/// and no bit of the image depends on it.
+#[inline(always)]
+fn prefetch_lines<T>(v: &[T]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use core::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        let (first, bytes) = (v.as_ptr().cast::<i8>(), core::mem::size_of_val(v));
+        // A byte of every 64 from the first, and the last byte: every line the slice spans.
+        for at in (0..bytes).step_by(64).chain(bytes.checked_sub(1)) {
+            // SAFETY: a prefetch reads nothing and cannot fault, whatever the address.
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(first.wrapping_add(at)) };
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = v;
 }
 
 /// The part of a triangle's bounding box inside `rect` that its walk covers (inclusive), `x0`
