@@ -179,6 +179,17 @@ mod avx2 {
         out
     }
 
+    /// A pointer `at` bytes into each lane's triangle, for [`columns`] to read its words
+    /// through a pointer to the whole triangle (`setup::Triangle`'s layout).
+    #[inline(always)]
+    fn words(tris: &[&Triangle; 8], at: usize) -> [*const f32; 8] {
+        let mut out = [core::ptr::null::<f32>(); 8];
+        for (row, &tri) in out.iter_mut().zip(tris) {
+            *row = core::ptr::from_ref(tri).cast::<u8>().wrapping_add(at).cast();
+        }
+        out
+    }
+
     /// One point's perspective weights `pᵢ = bᵢ·inv_wᵢ` and `r = 1 / ((p₀ + p₁) + p₂)`, per
     /// lane, and its barycentrics `bᵢ = float(eᵢ)·inv_area` (for the depth).
     struct Point {
@@ -218,13 +229,9 @@ mod avx2 {
             let my = _mm256_sub_epi32(_mm256_setzero_si256(), _mm256_and_si256(y, one));
             let mut out = [[_mm256_setzero_ps(); 3]; 3];
             for j in 0..3 {
-                let mut rows = [core::ptr::null::<f32>(); 8];
-                for l in 0..8 {
-                    rows[l] = core::ptr::from_ref(&tris[l].edges[j]).cast();
-                }
                 // SAFETY: an edge is four words (`Triangle`'s layout assertions): `c` (low,
                 // high), `da`, `db`.
-                let [c, _, a, b] = columns(&rows, 4);
+                let [c, _, a, b] = columns(&words(tris, core::mem::offset_of!(Triangle, edges) + 16 * j), 4);
                 let c = _mm256_castps_si256(c);
                 let a = _mm256_slli_epi32::<8>(_mm256_castps_si256(a));
                 let b = _mm256_slli_epi32::<8>(_mm256_castps_si256(b));
@@ -316,7 +323,6 @@ mod avx2 {
             picked[l] = source(pixel(l));
         }
         let tris = picked.map(|(tri, _, _)| tri);
-        let mut consts = [core::ptr::null::<f32>(); 8];
         let mut vertices = [core::ptr::null::<f32>(); 8];
         let (mut x, mut y) = ([0i32; 8], [0i32; 8]);
         let mut narrow = true;
@@ -326,12 +332,6 @@ mod avx2 {
             (x[l], y[l]) = (p.x[i], p.y[i]);
             narrow &= fits;
             p.front[g + l] = tri.front;
-            // The row of `z`, `inv_w`, `inv_area` and four more bytes of the triangle
-            // (`setup::Triangle`'s layout), through a pointer to the whole triangle.
-            consts[l] = core::ptr::from_ref(tri)
-                .cast::<u8>()
-                .wrapping_add(core::mem::offset_of!(Triangle, z))
-                .cast::<f32>();
             vertices[l] = vary.as_ptr();
         }
         let edges = if narrow {
@@ -362,7 +362,9 @@ mod avx2 {
             }
             v
         };
+        // The row of `z`, `inv_w`, `inv_area` and four more bytes of each triangle.
         // SAFETY: 32 bytes inside each triangle (`Triangle`'s layout assertions).
+        let consts = words(&tris, core::mem::offset_of!(Triangle, z));
         let ([z0, z1, z2, w0], [w1, w2, inv_area, _]) =
             unsafe { (columns(&consts, 4), columns(&offset(&consts, 4), 4)) };
         let inv_w = [w0, w1, w2];
