@@ -4,11 +4,11 @@
 //! Golden images hold libm's bits, so a faster `pow` must give exactly those bits, and a
 //! polynomial of our own would not. This is libm's algorithm with its special cases taken out:
 //! its common path (finite positive normal `x ≠ 1`, finite `y` with `0 < |y| ≤ 2^27` and not
-//! ±1, 2 or ½, a normal result) is nothing but `+ − × ÷` and bit masks, the same operations in
+//! ±1, 2 or ½, no overflow) is nothing but `+ − × ÷` and bit masks, the same operations in
 //! the same order, so it rounds identically on every IEEE 754 platform. Written once over
 //! `[f32; N]` lanes: [`pow`] is `N = 1`, [`pow_lanes`] the same code over 4 or 8 lanes, which
 //! the compiler turns into SIMD (SSE2 on any x86-64). Every lane outside the common path
-//! (NaN, ±0, ∞, negative or subnormal `x`, huge `y`, overflow, underflow, a subnormal result)
+//! (NaN, ±0, ∞, negative or subnormal `x`, huge `y`, overflow, `y·log2 x` exactly −150)
 //! falls back to `libm::powf` itself, so the function equals libm's for every input.
 //! `tests::matches_libm_everywhere` checks this on exhaustive and random inputs.
 
@@ -133,7 +133,8 @@ pub fn pow_lanes_inline<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
     let p_h: [f32; N] = each(|i| y1[i] * t1[i]);
     let z: [f32; N] = each(|i| p_l[i] + p_h[i]);
     let jz: [i32; N] = each(|i| z[i].to_bits() as i32);
-    // libm's overflow (z ≥ 128) and underflow (z ≤ −150) tests, left to libm.
+    // libm's overflow test (z ≥ 128), left to libm, and its underflow test (z ≤ −150), whose
+    // z < −150 is answered below.
     let in_range: [bool; N] = each(|i| jz[i] < 0x4300_0000 && (jz[i] & 0x7fff_ffff) < 0x4316_0000);
 
     // 2^(p_h + p_l): split off the integer n nearest to z when |z| > ½.
@@ -146,8 +147,8 @@ pub fn pow_lanes_inline<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
     // fraction `|z| − trunc(|z|)` is at least ½: the same integer on every lane where it is
     // used (|z| < 150 there).
     let az: [f32; N] = each(|i| f32::from_bits(iz[i] as u32));
-    // Lanes out of range (|z| ≥ 128, NaN included) go to libm below, so their integer part
-    // only has to be harmless: 0, and every conversion is the one-instruction `trunc_small`.
+    // Lanes out of range (|z| ≥ 128, NaN included) go to libm or to 0 below, so their integer
+    // part only has to be harmless: 0, and every conversion is the one-instruction `trunc_small`.
     let whole: [i32; N] = each(|i| trunc_small(if az[i] < 256.0 { az[i] } else { 0.0 }));
     let n_z: [i32; N] = each(|i| whole[i].wrapping_add((az[i] - whole[i] as f32 >= 0.5) as i32));
     let m: [i32; N] = each(|i| {
@@ -168,11 +169,25 @@ pub fn pow_lanes_inline<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
     let r: [f32; N] = each(|i| (z[i] * t1[i]) / (t1[i] - 2.0) - (w[i] + z[i] * w[i]));
     let z: [f32; N] = each(|i| 1.0 - (r[i] - z[i]));
     let jr: [i32; N] = each(|i| (z[i].to_bits() as i32).wrapping_add(m[i].wrapping_shl(23)));
-    // A subnormal result needs libm's scalbnf: left to libm too.
+    // A subnormal result is libm's `scalbnf(z, m)`, m in [−150, −126]: `z · 2^−102`, exact for
+    // z in [½, 2), then one rounding to `· 2^(m + 102)`. (At m = −126 libm multiplies by 2^−126
+    // at once: the same single rounding of the same exact product.)
     let normal: [bool; N] = each(|i| (jr[i] >> 23) > 0);
+    let tiny: [f32; N] = each(|i| {
+        let scale = f32::from_bits((0x7f + 102 + m[i]).wrapping_shl(23) as u32);
+        (z[i] * f32::from_bits(0x0c80_0000)) * scale
+    });
+    // libm's underflow (`z < −150`, tested on z's bits, so also −∞ and negative NaN): it
+    // returns `1e-30 · 1e-30`, +0. Both are common in lanes (aniso's large lobe exponents: ~7%
+    // of its lanes), and cheaper computed in every lane than behind a test.
+    let underflow: [bool; N] = each(|i| jz[i] < 0 && iz[i] > 0x4316_0000);
 
-    let mut out: [f32; N] = each(|i| f32::from_bits(jr[i] as u32));
-    let rare: [bool; N] = each(|i| !(common[i] & in_range[i] & normal[i]));
+    let mut out: [f32; N] = each(|i| match (underflow[i], normal[i]) {
+        (true, _) => 0.0,
+        (false, true) => f32::from_bits(jr[i] as u32),
+        (false, false) => tiny[i],
+    });
+    let rare: [bool; N] = each(|i| !(common[i] & (in_range[i] | underflow[i])));
     if any(rare) {
         for i in 0..N {
             if rare[i] {
@@ -264,6 +279,9 @@ mod tests {
         sweep(0.5, 1.0, 3, 100.0);
         sweep(0.125, 2.0, 7, 5.7);
         sweep(f32::from_bits(1), f32::MAX, 997, 37.3);
+        // Every float whose 100th power is subnormal or underflows (libm's scalbnf and
+        // `z < −150` paths, both on the lanes' path), with their edges.
+        sweep(0.33, 0.42, 1, 100.0);
         // A fixed-seed LCG: random bit patterns, then random exponents over (0, 1e6].
         let mut s = 0x2545_f491_4f6c_dd1du64;
         let mut next = || {
