@@ -340,16 +340,12 @@ impl Model {
     fn far_lanes<const N: usize>(&self, k1: V3<N>, k2: V3<N>, full: bool) -> V3<N> {
         let FarField { warp, weft, ao } = self.far_field(full);
         let [fw, ff, fg] = self.fractions;
-        let parts = [
-            (true, false, warp, ao, self.warp_color, fw),
-            (false, false, weft, ao, self.weft_color, ff),
-            (false, true, weft, 1.0, self.gap_albedo, fg),
-        ];
-        let mut terms = [V3::splat(glam::Vec3::ZERO); 3];
-        for (term, (is_warp, gap, lobe, ao, color, weight)) in terms.iter_mut().zip(parts) {
+        let parts = [(true, warp, self.warp_color, fw), (false, weft, self.weft_color, ff)];
+        let mut terms = [V3::splat(glam::Vec3::ZERO); 2];
+        for (term, (is_warp, lobe, color, weight)) in terms.iter_mut().zip(parts) {
             let p = Points {
                 warp: [is_warp; N],
-                gap: [gap; N],
+                gap: [false; N],
                 ex: [lobe.ex; N],
                 ey: [lobe.ey; N],
                 d: ([0.0; N], [0.0; N]),
@@ -359,7 +355,12 @@ impl Model {
             };
             *term = self.brdf_near(&p, k1, k2).scale([weight; N]);
         }
-        let [warp, weft, gap] = terms;
+        // The gap's term is `brdf_near`'s for gap lanes, Lambert, without the yarn's
+        // specular that `brdf_near` would compute for every lane and then drop.
+        let gap_lit: [bool; N] = each(|i| k1.z[i] > 0.0 && k2.z[i] > 0.0);
+        let lambert = V3::splat(self.gap_albedo).scale([1.0 / PI; N]);
+        let gap = V3::select(gap_lit, lambert, V3::splat(glam::Vec3::ZERO)).scale([fg; N]);
+        let [warp, weft] = terms;
         warp + weft + gap
     }
 
@@ -378,17 +379,27 @@ impl Model {
         let k1h = k1.dot(h);
         let kh: [f32; N] = each(|i| k1h[i].max(1e-8));
         let (d0, d1) = p.d;
-        let inv: [(f32, f32); N] = each(|i| {
-            let (px, py) = (h.x[i], h.y[i]);
-            let w = (px - d0[i], py - d1[i]);
-            let ww = w.0 * w.0 + w.1 * w.1;
-            let dw = d0[i] * w.0 + d1[i] * w.1;
-            let c = 1.0 - (d0[i] * d0[i] + d1[i] * d1[i]);
-            let s = ww / (-dw + (dw * dw + ww * c).sqrt());
-            let s = if ww > 0.0 { s } else { 0.0 };
-            (px - (1.0 - s) * d0[i], py - (1.0 - s) * d1[i])
-        });
-        let (hx, hy): ([f32; N], [f32; N]) = (each(|i| inv[i].0), each(|i| inv[i].1));
+        // deform::inverse. Undeformed (`d = 0`: every lane of `aniso`, the far field's lobes,
+        // a batch of gaps) it is the identity up to the sign of a zero: `s = |w|²/√|w|²` is
+        // finite (h is finite, |h| ≤ 1), so `(1 − s)·d` is a signed zero. Only the squares of
+        // `hx`, `hy` are read below, so skipping it gives the same bits, without its division
+        // and square root.
+        let undeformed: [bool; N] = each(|i| (d0[i] == 0.0) & (d1[i] == 0.0));
+        let (hx, hy) = if !undeformed.contains(&false) {
+            (h.x, h.y)
+        } else {
+            let inv: [(f32, f32); N] = each(|i| {
+                let (px, py) = (h.x[i], h.y[i]);
+                let w = (px - d0[i], py - d1[i]);
+                let ww = w.0 * w.0 + w.1 * w.1;
+                let dw = d0[i] * w.0 + d1[i] * w.1;
+                let c = 1.0 - (d0[i] * d0[i] + d1[i] * d1[i]);
+                let s = ww / (-dw + (dw * dw + ww * c).sqrt());
+                let s = if ww > 0.0 { s } else { 0.0 };
+                (px - (1.0 - s) * d0[i], py - (1.0 - s) * d1[i])
+            });
+            (each(|i| inv[i].0), each(|i| inv[i].1))
+        };
         let hz: [f32; N] = each(|i| (1.0 - hx[i] * hx[i] - hy[i] * hy[i]).max(0.0).sqrt());
         // mdf::Lobe::d
         let (ex, ey) = (p.ex, p.ey);
