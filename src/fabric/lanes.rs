@@ -19,6 +19,9 @@ pub struct Points<const N: usize> {
     /// The lobe's exponents (turned for the warp, widened by the band).
     pub ex: [f32; N],
     pub ey: [f32; N],
+    /// The lobe's normalisation ([`super::mdf::Lobe::norm`]): the same for every light, so
+    /// computed here once, not in each light's BRDF (a division and a square root a lane).
+    pub norm: [f32; N],
     /// The MDF deformation (eq. 3, clamped).
     pub d: ([f32; N], [f32; N]),
     pub ao: [f32; N],
@@ -51,6 +54,12 @@ fn mean_abs_deformation<const N: usize>(a: [f32; N], b: [f32; N]) -> [f32; N] {
         let m = 0.5 * r2.sqrt() * (1.0 + 0.0822 * 2.0 * a * b / r2);
         if r2 == 0.0 { 0.0 } else { m }
     })
+}
+
+/// [`super::mdf::Lobe::norm`] of each lane's exponents.
+#[inline(always)]
+fn norm<const N: usize>(ex: [f32; N], ey: [f32; N]) -> [f32; N] {
+    each(|i| super::mdf::Lobe { ex: ex[i], ey: ey[i] }.norm())
 }
 
 /// [`super::brdf::pow5`].
@@ -219,11 +228,14 @@ impl Model {
         let yarn_color = V3::select(warp, V3::splat(self.warp_color), V3::splat(self.weft_color));
         let gap_color = V3::splat(self.gap_albedo);
         if !full {
+            // Every lane's lobe is the weft's or the warp's turned, whose norms are one
+            // number: `(ex + 1)·(ey + 1)` is a product of the same two factors.
             return Points {
                 warp,
                 gap,
                 ex: base_ex,
                 ey: base_ey,
+                norm: [self.lobe.norm(); N],
                 d: ([0.0; N], [0.0; N]),
                 ao: [1.0; N],
                 color: V3::select(gap, gap_color, yarn_color),
@@ -303,11 +315,13 @@ impl Model {
         }
         let noise: [f32; N] = each(|i| 1.0 + (f[i] - 1.0) * (1.0 - mix[i]));
         let zero = [0.0; N];
+        let (ex, ey) = (select(gap, base_ex, ex), select(gap, base_ey, ey));
         Points {
             warp,
             gap,
-            ex: select(gap, base_ex, ex),
-            ey: select(gap, base_ey, ey),
+            ex,
+            ey,
+            norm: norm(ex, ey),
             d: (select(gap, zero, d0), select(gap, zero, d1)),
             ao: select(gap, [1.0; N], ao),
             color: V3::select(gap, gap_color, yarn_color.scale(noise)),
@@ -348,6 +362,7 @@ impl Model {
                 gap: [false; N],
                 ex: [lobe.ex; N],
                 ey: [lobe.ey; N],
+                norm: [lobe.norm(); N],
                 d: ([0.0; N], [0.0; N]),
                 ao: [ao; N],
                 color: V3::splat(color),
@@ -414,7 +429,7 @@ impl Model {
         let exponent = select(specular, exponent, [1.5; N]);
         let pw = pow_lanes(base, exponent);
         let spec: [f32; N] = each(|i| {
-            let norm = ((ex[i] + 1.0) * (ey[i] + 1.0)).sqrt() / (2.0 * PI);
+            let norm = p.norm[i];
             let fresnel = r_s + (1.0 - r_s) * pow5(1.0 - kh[i]);
             norm * pw[i] * fresnel / (4.0 * kh[i] * n1[i].max(n2[i]))
         });
