@@ -56,6 +56,20 @@ fn mean_abs_deformation<const N: usize>(a: [f32; N], b: [f32; N]) -> [f32; N] {
     })
 }
 
+/// `x / d` in every lane, as a product where `d` is a power of two with a normal reciprocal:
+/// then `1/d` is exact and `x · (1/d)` is the same real number as `x / d`, rounded the same
+/// way. The weave's yarn widths (1 by default) and its repeats (2 for plain weave, 4 for
+/// 2/2 twill) usually are.
+#[inline(always)]
+fn div_by<const N: usize>(x: [f32; N], d: f32) -> [f32; N] {
+    let r = 1.0 / d;
+    if d.is_normal() && r.is_normal() && d.to_bits() & 0x007f_ffff == 0 {
+        each(|i| x[i] * r)
+    } else {
+        each(|i| x[i] / d)
+    }
+}
+
 /// [`super::mdf::Lobe::norm`] of each lane's exponents.
 #[inline(always)]
 fn norm<const N: usize>(ex: [f32; N], ey: [f32; N]) -> [f32; N] {
@@ -116,8 +130,9 @@ fn lookup<const N: usize>(p: &super::weave::Pattern, fi: [f32; N], fj: [f32; N])
     }
     let wrap = |x: [f32; N], m: usize| -> [i32; N] {
         let m = m as f32;
+        let q = div_by(x, m);
         each(|i| {
-            let r = x[i] - m * trunc_small(x[i] / m) as f32;
+            let r = x[i] - m * trunc_small(q[i]) as f32;
             trunc_small(if r < 0.0 { r + m } else { r })
         })
     };
@@ -200,8 +215,8 @@ impl Model {
         let big_u: [f32; N] = each(|i| u[i] * g.ends);
         let big_v: [f32; N] = each(|i| v[i] * g.picks);
         let (fi, fj) = (floor(big_u), floor(big_v));
-        let sigma_u: [f32; N] = each(|i| (2.0 * (big_u[i] - fi[i]) - 1.0) / g.w_warp);
-        let sigma_v: [f32; N] = each(|i| (2.0 * (big_v[i] - fj[i]) - 1.0) / g.w_weft);
+        let sigma_u: [f32; N] = div_by(each(|i| 2.0 * (big_u[i] - fi[i]) - 1.0), g.w_warp);
+        let sigma_v: [f32; N] = div_by(each(|i| 2.0 * (big_v[i] - fj[i]) - 1.0), g.w_weft);
         let (warp_top, end, pick) = lookup(&self.pattern, fi, fj);
         let finite: [bool; N] = each(|i| is_finite(big_u[i]) & is_finite(big_v[i]));
         let on_warp: [bool; N] = each(|i| sigma_u[i].abs() <= 1.0);
