@@ -39,10 +39,10 @@ fn fade<const N: usize>(x: [f32; N], lo: f32, hi: f32) -> [f32; N] {
     })
 }
 
-/// [`super::filter::widen`].
+/// [`super::filter::widen`] of the exponents whose `1 / (e + 2)` is `inv`.
 #[inline(always)]
-fn widen<const N: usize>(e: [f32; N], var: [f32; N]) -> [f32; N] {
-    each(|i| (1.0 / (1.0 / (e[i] + 2.0) + var[i]) - 2.0).max(1e-3))
+fn widen<const N: usize>(inv: [f32; N], var: [f32; N]) -> [f32; N] {
+    each(|i| (1.0 / (inv[i] + var[i]) - 2.0).max(1e-3))
 }
 
 /// [`super::filter::mean_abs_deformation`].
@@ -283,10 +283,17 @@ impl Model {
             }
         });
         let len: [f32; N] = each(|i| (d0[i] * d0[i] + d1[i] * d1[i]).sqrt());
-        let k: [f32; N] = each(|i| 0.99 / len[i]);
         let long: [bool; N] = each(|i| len[i] > 0.99);
-        let d0 = select(long, each(|i| d0[i] * k[i]), d0);
-        let d1 = select(long, each(|i| d1[i] * k[i]), d1);
+        // Most shapes never reach the clamp (`c_y`, `c_f` below 0.7): no division then.
+        let (d0, d1) = if long.contains(&true) {
+            let k: [f32; N] = each(|i| 0.99 / len[i]);
+            (
+                select(long, each(|i| d0[i] * k[i]), d0),
+                select(long, each(|i| d1[i] * k[i]), d1),
+            )
+        } else {
+            (d0, d1)
+        };
 
         // The variance the fading removed, moved into the lobe (filter::widen_lobe).
         let (cy, cf) = (sh.c_y, sh.c_f);
@@ -294,15 +301,18 @@ impl Model {
         let var_curv: [f32; N] = each(|i| (cy * cy - c_y[i] * c_y[i]) / 3.0);
         let vx = select(warp, var_curv, var_twist);
         let vy = select(warp, var_twist, var_curv);
-        let ex = widen(base_ex, vx);
-        let ey = widen(base_ey, vy);
+        // widen's inner reciprocal, `1 / (e + 2)`, is of the weft's or the warp's exponent:
+        // two numbers, not a division a lane.
+        let (inv_x, inv_y) = (1.0 / (lx + 2.0), 1.0 / (ly + 2.0));
+        let ex = widen(select(warp, [inv_y; N], [inv_x; N]), vx);
+        let ey = widen(select(warp, [inv_x; N], [inv_y; N]), vy);
 
         // Fig. 6, keeping the mean occlusion of the full deformation when it is faded.
         let ao = if self.ao {
-            let full_mean = mean_abs_deformation([cf; N], [cy; N]);
+            let full_mean = mean_abs_deformation([cf], [cy])[0];
             let faded_mean = mean_abs_deformation(c_f, c_y);
             each(|i| {
-                let lost = full_mean[i] - faded_mean[i];
+                let lost = full_mean - faded_mean[i];
                 let occl = (1.0 - (d0[i] * d0[i] + d1[i] * d1[i]).sqrt()).max(0.0);
                 (occl - lost).max(0.0)
             })
