@@ -398,10 +398,14 @@ fn prefetch_lines<T>(v: &[T]) {
     {
         use core::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
         let (first, bytes) = (v.as_ptr().cast::<i8>(), core::mem::size_of_val(v));
-        // A byte of every 64 from the first, and the last byte: every line the slice spans.
-        for at in (0..bytes).step_by(64).chain(bytes.checked_sub(1)) {
+        // Every line the slice spans, each once: from the line of its first byte to the line
+        // of its last, by their offsets from the first byte.
+        let skew = first as usize % 64;
+        let mut at = 0;
+        while at < skew + bytes {
             // SAFETY: a prefetch reads nothing and cannot fault, whatever the address.
-            unsafe { _mm_prefetch::<_MM_HINT_T0>(first.wrapping_add(at)) };
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(first.wrapping_add(at).wrapping_sub(skew)) };
+            at += 64;
         }
     }
     #[cfg(not(target_arch = "x86_64"))]
