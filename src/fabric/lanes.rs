@@ -137,8 +137,17 @@ fn lookup<const N: usize>(p: &super::weave::Pattern, fi: [f32; N], fj: [f32; N])
         })
     };
     let (i, j) = (wrap(fi, p.w), wrap(fj, p.h));
+    let cell: [usize; N] = each(|k| j[k] as usize * p.w + i[k] as usize);
+    // A repeat of up to 32 cells (plain weave, twills, satins) as the bits of one word: a
+    // variable shift a lane, where the table is a load a lane with its bounds check.
+    let up = if p.warp_up.len() <= 32 {
+        let bits = p.warp_up.iter().rev().fold(0u32, |b, &up| b << 1 | up as u32);
+        each(|k| bits.wrapping_shr(cell[k] as u32) & 1 != 0)
+    } else {
+        each(|k| p.warp_up[cell[k]])
+    };
     (
-        each(|k| p.warp_up[j[k] as usize * p.w + i[k] as usize]),
+        up,
         each(|k| trunc_small(fi[k]) as u32),
         each(|k| trunc_small(fj[k]) as u32),
     )
@@ -478,7 +487,8 @@ mod tests {
 
     /// The float remainder of [`lookup`] is `rem_euclid`: cells of every sign and magnitude,
     /// most near multiples of the repeat (where a rounded quotient is one off) and near 2^23,
-    /// in batches mixing both, and any batch with a lane past it on the scalar path.
+    /// in batches mixing both, and any batch with a lane past it on the scalar path; repeats
+    /// of a power-of-two side and not, in a word of bits and past one.
     #[test]
     fn lookup_is_the_scalar_lookup() {
         let mut rng = XorShift32(0x0bad_5eed);
@@ -488,6 +498,9 @@ mod tests {
             Pattern::kang(Some(3), 2, 1),
             Pattern::kang(Some(4), 3, 2),
             Pattern::kang(None, 1, 1),
+            // 36 and 49 cells: past the one-word table.
+            Pattern::twill(4, 2, 1),
+            Pattern::satin(7, 3),
         ];
         let cell = |rng: &mut XorShift32, m: usize| -> f32 {
             let bits = rng.bits();
