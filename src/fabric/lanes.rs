@@ -6,7 +6,7 @@
 //!
 
 use super::model::{FarField, Model};
-use crate::math::lanes::{V3, each, floor, is_finite, select, trunc_small};
+use crate::math::lanes::{V3, all, each, floor, is_finite, select, trunc_small};
 use crate::math::pow::pow_lanes_inline as pow_lanes;
 use crate::math::simd::Isa;
 use core::f32::consts::PI;
@@ -304,22 +304,36 @@ impl Model {
             (d0, d1)
         };
 
-        // The variance the fading removed, moved into the lobe (filter::widen_lobe).
+        // The variance the fading removed, moved into the lobe (filter::widen_lobe). Close up
+        // nothing is faded (`twist`, `curvature` 1: `c_f`, `c_y` are the shape's own), so
+        // nothing is removed: every variance is 0, each lane's lobe is the weft's or the
+        // warp's, and the faded mean deformation is the full one. A batch wholly so (a quarter
+        // of the bench scene's) takes those numbers, not five divisions and a root a lane.
         let (cy, cf) = (sh.c_y, sh.c_f);
-        let var_twist: [f32; N] = each(|i| (cf * cf - c_f[i] * c_f[i]) / 3.0);
-        let var_curv: [f32; N] = each(|i| (cy * cy - c_y[i] * c_y[i]) / 3.0);
-        let vx = select(warp, var_curv, var_twist);
-        let vy = select(warp, var_twist, var_curv);
-        // widen's inner reciprocal, `1 / (e + 2)`, is of the weft's or the warp's exponent:
-        // two numbers, not a division a lane.
         let (inv_x, inv_y) = (1.0 / (lx + 2.0), 1.0 / (ly + 2.0));
-        let ex = widen(select(warp, [inv_y; N], [inv_x; N]), vx);
-        let ey = widen(select(warp, [inv_x; N], [inv_y; N]), vy);
+        let full_mean = mean_abs_deformation([cf], [cy])[0];
+        let unfaded = all(each::<bool, N>(|i| (twist[i] == 1.0) & (curvature[i] == 1.0)));
+        let (ex, ey, faded_mean) = if unfaded {
+            let [wx, wy] = widen([inv_x, inv_y], [0.0; 2]);
+            (
+                select(warp, [wy; N], [wx; N]),
+                select(warp, [wx; N], [wy; N]),
+                [full_mean; N],
+            )
+        } else {
+            let var_twist: [f32; N] = each(|i| (cf * cf - c_f[i] * c_f[i]) / 3.0);
+            let var_curv: [f32; N] = each(|i| (cy * cy - c_y[i] * c_y[i]) / 3.0);
+            let vx = select(warp, var_curv, var_twist);
+            let vy = select(warp, var_twist, var_curv);
+            // widen's inner reciprocal, `1 / (e + 2)`, is of the weft's or the warp's
+            // exponent: two numbers, not a division a lane.
+            let ex = widen(select(warp, [inv_y; N], [inv_x; N]), vx);
+            let ey = widen(select(warp, [inv_x; N], [inv_y; N]), vy);
+            (ex, ey, mean_abs_deformation(c_f, c_y))
+        };
 
         // Fig. 6, keeping the mean occlusion of the full deformation when it is faded.
         let ao = if self.ao {
-            let full_mean = mean_abs_deformation([cf], [cy])[0];
-            let faded_mean = mean_abs_deformation(c_f, c_y);
             each(|i| {
                 let lost = full_mean - faded_mean[i];
                 let occl = (1.0 - (d0[i] * d0[i] + d1[i] * d1[i]).sqrt()).max(0.0);

@@ -27,6 +27,12 @@ pub fn any<const N: usize>(m: [bool; N]) -> bool {
     m.iter().fold(false, |a, &b| a | b)
 }
 
+/// Whether every lane of `m` is set: [`any`]'s AND, for the same reason.
+#[inline(always)]
+pub fn all<const N: usize>(m: [bool; N]) -> bool {
+    m.iter().fold(true, |a, &b| a & b)
+}
+
 /// `if m { a } else { b }`, lane by lane.
 #[inline(always)]
 pub fn select<const N: usize>(m: [bool; N], a: [f32; N], b: [f32; N]) -> [f32; N] {
