@@ -2,7 +2,11 @@
 //! the fast path of the `aniso` and `fabric` modes. [`super::model`] stays the reference, the
 //! one to read next to the paper; this is the same arithmetic in the same order, with the
 //! branches on the yarn, the clamp and the horizon turned into selects, so that every lane
-//! equals [`Model::point`] and [`Model::brdf`] bit for bit (`tests::lanes_equal_the_model`).
+//! equals [`Model::point`] and [`Model::brdf`] bit for bit
+//! (`shade::fabric::tests::lanes_equal_the_scalar_model`). Where it skips an operation or
+//! takes another (a product for a division by a power of two, a constant for a quotient
+//! every lane shares, the identity for eq. 4's inverse at `d = 0`), the comment there says
+//! why the result is the same number.
 //!
 
 use super::model::{FarField, Model};

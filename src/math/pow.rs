@@ -178,8 +178,9 @@ pub fn pow_lanes_inline<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
         (z[i] * f32::from_bits(0x0c80_0000)) * scale
     });
     // libm's underflow (`z < −150`, tested on z's bits, so also −∞ and negative NaN): it
-    // returns `1e-30 · 1e-30`, +0. Both are common in lanes (aniso's large lobe exponents: ~7%
-    // of its lanes), and cheaper computed in every lane than behind a test.
+    // returns `1e-30 · 1e-30`, +0. Both are common in lanes (aniso's large lobe exponents:
+    // ~3% of its lanes, 21k a frame), and measured cheaper computed in every lane than behind
+    // a test, which mispredicts there.
     let underflow: [bool; N] = each(|i| jz[i] < 0 && iz[i] > 0x4316_0000);
 
     let mut out: [f32; N] = each(|i| match (underflow[i], normal[i]) {
