@@ -15,10 +15,9 @@
 //! exponent and 7 mantissa bits) pick one of 16,256 buckets, each a range of floats 0.8% wide;
 //! no bucket holds more than one threshold (checked when the table is built), so a table of the
 //! code at each bucket's first float and the bucket's threshold, if any, finishes the count
-//! with one comparison. The plain
-//! binary search over the thresholds, [`encode_channel_reference`], is the definition the fast
-//! path is tested against. Debug views, whose values are already display values, use
-//! [`encode_direct`] instead.
+//! with one comparison. The plain binary search over the thresholds,
+//! [`encode_channel_reference`], is the definition the fast path is tested against. Debug
+//! views, whose values are already display values, use [`encode_direct`] instead.
 
 use crate::math::simd::Isa;
 use std::sync::OnceLock;

@@ -24,8 +24,9 @@ use super::setup::Triangle;
 use crate::math::simd::Isa;
 
 /// Walks `tri` over `bounds` (the walk's rectangle inside `rect`, `tile::walk_bounds`) in 4×2
-/// blocks, writing the depth and `id` of every pixel it covers that passes the LESS test. `false`, with nothing written, if the walk cannot run in blocks:
-/// `isa` has no AVX2, or the walk's lane values do not all fit in `i32`.
+/// blocks, writing the depth and `id` of every pixel it covers that passes the LESS test.
+/// `false`, with nothing written, if the walk cannot run in blocks: `isa` has no AVX2, or the
+/// walk's lane values do not all fit in `i32`.
 ///
 /// Every row of the buffers must have three pixels past the rectangle's last even column
 /// (`target::Buffers` pads them), for a block's 16-byte row accesses.
