@@ -160,11 +160,12 @@ fn lookup<const N: usize>(p: &super::weave::Pattern, fi: [f32; N], fj: [f32; N])
 impl Model {
     /// [`Model::points`] as a call of its own, compiled for `isa` ([`crate::math::simd`]).
     ///
-    /// A shader's batch measured faster calling the model's two stages (this and
-    /// [`Model::brdf_lanes_in`]) than with the whole model inlined into it, in either
-    /// instruction set: each stage's lanes then fit the registers with fewer spills. At 1
-    /// thread, AVX2: fabric 40.2 → 36.9 ms per frame, aniso 38.4 → 36.6; baseline: fabric
-    /// 47.3 → 46.0, aniso 41.6 → 40.8.
+    /// A shader's batch measured faster calling the model's stages as calls of their own than
+    /// with the whole model inlined into it, in either instruction set: each stage's lanes
+    /// then fit the registers with fewer spills. At 1 thread, AVX2: fabric 40.2 → 36.9 ms
+    /// per frame, aniso 38.4 → 36.6; baseline: fabric 47.3 → 46.0, aniso 41.6 → 40.8. (The
+    /// BRDF stage is now inlined into the shader's call per light, which holds less than a
+    /// whole batch does: `shade::fabric`'s `light_in`.)
     #[inline]
     pub fn points_in<const N: usize>(
         &self,
@@ -183,27 +184,9 @@ impl Model {
         self.points_call(u, v, cells, full)
     }
 
-    /// [`Model::brdf_lanes`] as a call of its own, compiled for `isa` (see
-    /// [`Model::points_in`]).
-    #[inline]
-    pub fn brdf_lanes_in<const N: usize>(&self, isa: Isa, p: &Points<N>, k1: V3<N>, k2: V3<N>, full: bool) -> V3<N> {
-        #[cfg(target_arch = "x86_64")]
-        if isa.avx2() {
-            // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
-            return unsafe { self.brdf_lanes_avx2(p, k1, k2, full) };
-        }
-        let _ = isa;
-        self.brdf_lanes_call(p, k1, k2, full)
-    }
-
     #[inline(never)]
     fn points_call<const N: usize>(&self, u: [f32; N], v: [f32; N], cells: [f32; N], full: bool) -> Points<N> {
         self.points(u, v, cells, full)
-    }
-
-    #[inline(never)]
-    fn brdf_lanes_call<const N: usize>(&self, p: &Points<N>, k1: V3<N>, k2: V3<N>, full: bool) -> V3<N> {
-        self.brdf_lanes(p, k1, k2, full)
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -211,13 +194,6 @@ impl Model {
     #[inline(never)]
     fn points_avx2<const N: usize>(&self, u: [f32; N], v: [f32; N], cells: [f32; N], full: bool) -> Points<N> {
         self.points(u, v, cells, full)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-    #[inline(never)]
-    fn brdf_lanes_avx2<const N: usize>(&self, p: &Points<N>, k1: V3<N>, k2: V3<N>, full: bool) -> V3<N> {
-        self.brdf_lanes(p, k1, k2, full)
     }
 
     /// [`Model::point`] for `N` points.

@@ -4,8 +4,8 @@
 //! The shaders' lanes are compiled twice: for the build's target (SSE2 on any x86-64) and, on
 //! x86-64, for AVX2, which `auto` picks when the CPU has it. The copies are few and large, one
 //! per batch of work, so that the choice is made once per batch and the build stays quick:
-//! the lit fabric modes' batches of pixels ([`crate::shade::fabric`]) and the two stages of the
-//! model they call ([`crate::fabric::model::Model::points_in`]),
+//! the lit fabric modes' batches of pixels and their terms per light ([`crate::shade::fabric`]),
+//! and the model's points they call ([`crate::fabric::model::Model::points_in`]),
 //! Phong's batches and Gouraud's 8 vertices ([`crate::shade::blinn_phong`]), `pow`
 //! ([`super::pow::pow_lanes_avx2`]), and the sRGB encoding of a run of pixels
 //! ([`crate::color::encode_slice`], whose table read is a gather in AVX2), and the
@@ -154,7 +154,7 @@ mod tests {
                 }
             }
         }
-        // lit fabric lanes and the model's two stages, Phong's fragments, Gouraud's vertices,
+        // lit fabric lanes and their lights, the model's points, Phong's fragments, Gouraud's vertices,
         // pow, the sRGB encoder, the visibility pass's blocks, the shading pass's gather.
         assert_eq!(copies, 9);
     }

@@ -6,7 +6,8 @@
 //! Which of them a shader is, is the const parameter `LOOK`: a compile-time constant, so each
 //! look gets its own monomorphised fragment function, with no per-pixel dispatch.
 
-use super::{Uniforms, facing_normal};
+use super::{LightU, Uniforms, facing_normal};
+use crate::fabric::lanes::Points;
 use crate::fabric::model::{Model, Point};
 use crate::fabric::{Yarn, filter, noise};
 use crate::math::lanes::{V3, each};
@@ -161,8 +162,9 @@ impl<const LOOK: u8> FabricShader<LOOK> {
         self.lit_lanes_in(inputs(), mask)
     }
 
-    /// [`Self::lit_lanes`]'s body, inlined into each instruction set's copy; the model's two
-    /// stages are calls of their own in the same set ([`Model::points_in`]).
+    /// [`Self::lit_lanes`]'s body, inlined into each instruction set's copy; the model's points
+    /// ([`Model::points_in`]) and each light's term ([`Self::light_in`]) are calls of their own
+    /// in the same set.
     #[inline(always)]
     fn lit_lanes_in<const L: usize>(&self, f: Inputs<L>, mask: u32) -> [Vec3; L] {
         let g = &self.model.grid;
@@ -184,18 +186,68 @@ impl<const LOOK: u8> FabricShader<LOOK> {
         let pos = f.position;
         let k2 = local((V3::splat(self.u.eye) - pos).normalize_or_zero(), [t, b, n]);
         let mut c = V3::splat(self.u.ambient) * pt.color.scale(pt.ao);
+        let at = Surface {
+            pt,
+            frame: [t, b, n],
+            pos,
+            k2,
+        };
         for l in &self.u.lights {
-            let (dir, e) = self.u.incident_lanes(l, pos);
-            let k1 = local(dir, [t, b, n]);
-            let lit = each(|i| k1.z[i] > 0.0);
-            if !lit.contains(&true) {
-                continue;
-            }
-            let add = self.model.brdf_lanes_in(self.u.isa, &pt, k1, k2, Self::FULL_MODEL) * e.scale(k1.z);
-            c = V3::select(lit, c + add, c);
+            self.light_in(l, &at, &mut c);
         }
         each(|i| if mask & (1 << i) == 0 { Vec3::ZERO } else { c.lane(i) })
     }
+
+    /// One light's term of [`Self::lit_lanes`], added into `c` where the light reaches:
+    /// [`Self::lit`]'s loop body, with the model's BRDF inlined, as a call of its own in the
+    /// instruction set of [`Uniforms::isa`].
+    ///
+    /// Inline in the light loop, with the BRDF a call, LLVM kept the lanes that live across
+    /// that call (the lit mask, `e`, `k1.z`, the frame) as 32 scalars each, spilled one by
+    /// one and rebuilt after it: four of every five instructions of the loop moved lanes.
+    /// Here only `c` crosses a call, by reference.
+    #[inline(always)]
+    fn light_in<const L: usize>(&self, l: &LightU, at: &Surface<L>, c: &mut V3<L>) {
+        #[cfg(target_arch = "x86_64")]
+        if self.u.isa.avx2() {
+            // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
+            return unsafe { self.light_avx2(l, at, c) };
+        }
+        self.light_call(l, at, c)
+    }
+
+    #[inline(never)]
+    fn light_call<const L: usize>(&self, l: &LightU, at: &Surface<L>, c: &mut V3<L>) {
+        self.light(l, at, c)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+    #[inline(never)]
+    fn light_avx2<const L: usize>(&self, l: &LightU, at: &Surface<L>, c: &mut V3<L>) {
+        self.light(l, at, c)
+    }
+
+    #[inline(always)]
+    fn light<const L: usize>(&self, l: &LightU, at: &Surface<L>, c: &mut V3<L>) {
+        let (dir, e) = self.u.incident_lanes(l, at.pos);
+        let k1 = local(dir, at.frame);
+        let lit = each(|i| k1.z[i] > 0.0);
+        if !lit.contains(&true) {
+            return;
+        }
+        let add = self.model.brdf_lanes(&at.pt, k1, at.k2, Self::FULL_MODEL) * e.scale(k1.z);
+        *c = V3::select(lit, *c + add, *c);
+    }
+}
+
+/// What every light of [`FabricShader::lit_lanes`] reads: the model's points, the tangent
+/// frame `[t, b, n]`, the world positions and the view direction in the frame.
+struct Surface<const L: usize> {
+    pt: Points<L>,
+    frame: [V3<L>; 3],
+    pos: V3<L>,
+    k2: V3<L>,
 }
 
 /// `Frame::local` in lanes: `d` in the frame `[t, b, n]`. A function, not a closure, because
