@@ -43,24 +43,11 @@ fn keep(x: f32, mask: u32) -> f32 {
     f32::from_bits(x.to_bits() & mask)
 }
 
-/// `x^y` lane by lane, each lane equal to `libm::powf(x[i], y[i])`. Never inlined: its
-/// callers' lanes measured faster calling it (see [`pow_lanes_inline`] for those that differ).
+/// `x^y` lane by lane, each lane equal to `libm::powf(x[i], y[i])`, as a call of its own: the
+/// one-lane [`pow`] and the benches. The shaders inline [`pow_lanes_inline`] into a call per
+/// light, compiled in their own instruction set.
 #[inline(never)]
 pub fn pow_lanes<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
-    pow_lanes_inline(x, y)
-}
-
-/// [`pow_lanes`] compiled for AVX2 ([`super::simd`]), and like it a call of its own: Phong's
-/// lanes measured slower with `pow` inlined into them, in either instruction set.
-///
-/// # Safety
-///
-/// Called from code not itself compiled for AVX2, the CPU must have it: an
-/// [`super::simd::Isa`] that says [`avx2`](super::simd::Isa::avx2).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-#[inline(never)]
-pub fn pow_lanes_avx2<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
     pow_lanes_inline(x, y)
 }
 

@@ -6,8 +6,8 @@
 //! per batch of work, so that the choice is made once per batch and the build stays quick:
 //! the lit fabric modes' batches of pixels and their terms per light ([`crate::shade::fabric`]),
 //! and the model's points they call ([`crate::fabric::model::Model::points_in`]),
-//! Phong's batches and Gouraud's 8 vertices ([`crate::shade::blinn_phong`]), `pow`
-//! ([`super::pow::pow_lanes_avx2`]), and the sRGB encoding of a run of pixels
+//! Phong's batches, Gouraud's 8 vertices and their terms per light
+//! ([`crate::shade::blinn_phong`]), and the sRGB encoding of a run of pixels
 //! ([`crate::color::encode_slice`], whose table read is a gather in AVX2), and the
 //! visibility pass's walk in 4×2 blocks ([`crate::raster::block`]), one call per triangle,
 //! and the shading pass's gather of a batch of visible pixels into lanes
@@ -154,8 +154,9 @@ mod tests {
                 }
             }
         }
-        // lit fabric lanes and their lights, the model's points, Phong's fragments, Gouraud's vertices,
-        // pow, the sRGB encoder, the visibility pass's blocks, the shading pass's gather.
+        // lit fabric lanes and their lights, the model's points, Phong's fragments, Gouraud's
+        // vertices, Blinn–Phong's lights, the sRGB encoder, the visibility pass's blocks, the
+        // shading pass's gather.
         assert_eq!(copies, 9);
     }
 

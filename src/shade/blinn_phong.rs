@@ -5,7 +5,7 @@
 //! the fixed-function OpenGL model (no 1/π, no normalisation of the lobe), with the specular term
 //! only where `N·L > 0`.
 
-use super::{Uniforms, facing_normal};
+use super::{LightU, Uniforms, facing_normal};
 use crate::math;
 use crate::math::lanes::{V3, each, select};
 use crate::math::simd::Isa;
@@ -40,7 +40,7 @@ pub fn shade(u: &Uniforms, m: &BlinnPhong, p: Vec3, n: Vec3, v: Vec3) -> Vec3 {
 }
 
 /// [`shade`] for the `active` ones of `N` points at once: the same expressions lane by lane,
-/// with the one costly call, `pow`, made once for all lanes ([`math::pow::pow_lanes`], SIMD).
+/// with the one costly function, `pow`, run once for all lanes ([`math::pow`], SIMD).
 /// Each lane equals the one-lane result bit for bit; inactive lanes return the ambient term.
 #[inline]
 pub fn shade_lanes<const N: usize>(
@@ -56,40 +56,94 @@ pub fn shade_lanes<const N: usize>(
 }
 
 /// [`shade_lanes`]'s body, on the points, normals and view directions in lanes. `AVX2` is true
-/// in the copies compiled for AVX2 (`math::simd`) only, which call `pow`'s AVX2 copy.
+/// in the copies compiled for AVX2 (`math::simd`) only, which call the AVX2 copy of
+/// [`light_in`].
 #[inline(always)]
 fn shade_lanes_in<const N: usize, const AVX2: bool>(
     u: &Uniforms,
     m: &BlinnPhong,
-    [pv, nv, vv]: [V3<N>; 3],
+    at: [V3<N>; 3],
     active: [bool; N],
 ) -> [Vec3; N] {
     let mut c = V3::splat(u.ambient * m.albedo);
     for l in &u.lights {
-        let (ldir, e) = u.incident_lanes(l, pv);
-        let ndl = nv.dot(ldir);
-        let lit: [bool; N] = each(|i| active[i] && ndl[i] > 0.0);
-        if !lit.contains(&true) {
-            continue;
-        }
-        let h = (ldir + vv).normalize_or_zero();
-        let ndh = nv.dot(h);
-        // Unlit lanes raise ½ to the shininess: a dummy on pow's fast path, never used.
-        let ndh = select(lit, each(|i| ndh[i].max(0.0)), [0.5; N]);
-        #[cfg(target_arch = "x86_64")]
-        let spec = if AVX2 {
-            // SAFETY: `AVX2` is true only inside the `_avx2` copies below, which run only where
-            // the CPU has AVX2.
-            unsafe { math::pow::pow_lanes_avx2(ndh, [m.shininess; N]) }
-        } else {
-            math::pow::pow_lanes(ndh, [m.shininess; N])
-        };
-        #[cfg(not(target_arch = "x86_64"))]
-        let spec = math::pow::pow_lanes(ndh, [m.shininess; N]);
-        let add = e * (V3::splat(m.albedo).scale(ndl) + V3::splat(m.specular).scale(spec));
-        c = V3::select(lit, c + add, c);
+        light_in::<N, AVX2>(u, m, l, &at, &active, &mut c);
     }
     each(|i| c.lane(i))
+}
+
+/// One light's term of [`shade_lanes_in`], added into `c` where the light reaches, as a call
+/// of its own in the copy's instruction set, with `pow` inlined into it.
+///
+/// With the light loop inline in the batch and `pow` a call, LLVM split the lanes that live
+/// across that call (the lit mask, `E`, `N·L`) into scalars, spilled and rebuilt one by one;
+/// here only `c` crosses a call, by reference.
+#[inline(always)]
+fn light_in<const N: usize, const AVX2: bool>(
+    u: &Uniforms,
+    m: &BlinnPhong,
+    l: &LightU,
+    at: &[V3<N>; 3],
+    active: &[bool; N],
+    c: &mut V3<N>,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if AVX2 {
+        // SAFETY: `AVX2` is true only inside the `_avx2` copies, which run only where the CPU
+        // has AVX2.
+        return unsafe { light_avx2(u, m, l, at, active, c) };
+    }
+    light_call(u, m, l, at, active, c)
+}
+
+#[inline(never)]
+fn light_call<const N: usize>(
+    u: &Uniforms,
+    m: &BlinnPhong,
+    l: &LightU,
+    at: &[V3<N>; 3],
+    active: &[bool; N],
+    c: &mut V3<N>,
+) {
+    light(u, m, l, at, active, c)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+#[inline(never)]
+fn light_avx2<const N: usize>(
+    u: &Uniforms,
+    m: &BlinnPhong,
+    l: &LightU,
+    at: &[V3<N>; 3],
+    active: &[bool; N],
+    c: &mut V3<N>,
+) {
+    light(u, m, l, at, active, c)
+}
+
+#[inline(always)]
+fn light<const N: usize>(
+    u: &Uniforms,
+    m: &BlinnPhong,
+    l: &LightU,
+    [pv, nv, vv]: &[V3<N>; 3],
+    active: &[bool; N],
+    c: &mut V3<N>,
+) {
+    let (ldir, e) = u.incident_lanes(l, *pv);
+    let ndl = nv.dot(ldir);
+    let lit: [bool; N] = each(|i| active[i] && ndl[i] > 0.0);
+    if !lit.contains(&true) {
+        return;
+    }
+    let h = (ldir + *vv).normalize_or_zero();
+    let ndh = nv.dot(h);
+    // Unlit lanes raise ½ to the shininess: a dummy on pow's fast path, never used.
+    let ndh = select(lit, each(|i| ndh[i].max(0.0)), [0.5; N]);
+    let spec = math::pow::pow_lanes_inline(ndh, [m.shininess; N]);
+    let add = e * (V3::splat(m.albedo).scale(ndl) + V3::splat(m.specular).scale(spec));
+    *c = V3::select(lit, *c + add, *c);
 }
 
 /// Table 1, "Gouraud shading". Varyings: front colour (0..3), back colour (3..6): the vertex
