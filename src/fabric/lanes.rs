@@ -216,10 +216,13 @@ impl Model {
         // filter::Band::at
         let (twist, curvature, mix) = if self.filter {
             let n_s = self.shape.n_s.max(1.0);
+            // `each`, not `array::map`, whose closure LLVM left out of line, compiled without
+            // the AVX2 of the copy that calls it.
+            let far = fade(cells, 0.35, 0.7);
             (
                 fade(each(|i| cells[i] * n_s), 0.25, 0.5),
                 fade(cells, 0.25, 0.5),
-                fade(cells, 0.35, 0.7).map(|f| 1.0 - f),
+                each(|i| 1.0 - far[i]),
             )
         } else {
             ([1.0; N], [1.0; N], [0.0; N])

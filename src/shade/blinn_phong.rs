@@ -311,13 +311,13 @@ impl Phong {
         // `Shader::fragment`'s inputs in lanes: `V3` is glam's arithmetic, operation for
         // operation, and a normalised normal is finite, so negating it is scaling by −1.
         let n = n.normalize_or_zero();
-        let n = V3::select(front.map(|f| !f), n.scale([-1.0; N]), n);
+        let n = V3::select(each(|i| !front[i]), n.scale([-1.0; N]), n);
         let v = (V3::splat(self.u.eye) - p).normalize_or_zero();
         shade_lanes_in::<N, AVX2>(
             &self.u,
             &self.m,
             [p, n, v],
-            core::array::from_fn(|l| mask & (1 << l) != 0),
+            each(|l| mask & (1 << l) != 0),
         )
     }
 }
