@@ -332,13 +332,21 @@ fn shade_visible<S: Shader>(
     let mut shaded = 0;
     for y in rect.y0..rect.y1 {
         let start = target.index(rect.x0, y);
-        for (x, px) in written(&target.depth[start..start + rect.width()], rect.x0, start) {
-            (lanes.x[n], lanes.y[n], at[n]) = (x, y, px);
-            n += 1;
-            shaded += 1;
-            if n == BATCH {
-                flush(&mut lanes, &at, n, target.color);
-                n = 0;
+        // The pixels of the row that some triangle reached (the others' ids were never
+        // written), left to right, found 32 at a time by a mask of their depths: a plain loop
+        // over its bits, where an iterator cost twice the instructions a pixel.
+        for (run, depth) in target.depth[start..start + rect.width()].chunks(32).enumerate() {
+            let mut mask = !cleared(depth) & u32::MAX >> (32 - depth.len());
+            shaded += u64::from(mask.count_ones());
+            while mask != 0 {
+                let k = 32 * run + mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                (lanes.x[n], lanes.y[n], at[n]) = (rect.x0 + k as i32, y, start + k);
+                n += 1;
+                if n == BATCH {
+                    flush(&mut lanes, &at, n, target.color);
+                    n = 0;
+                }
             }
         }
     }
@@ -354,24 +362,6 @@ fn shade_visible<S: Shader>(
 fn source<'a>(drawn: &[Drawn<'a>], id: u32) -> (&'a Triangle, &'a [f32], bool) {
     let (tri, vary) = drawn[(id & !NARROW) as usize];
     (tri, vary, id & NARROW != 0)
-}
-
-/// The pixels of a row that some triangle reached (the others' ids were never written), left
-/// to right, as their column and their index in the tile's buffers: `depth` is the row, whose
-/// first pixel is column `x0` at index `start`. Found 32 at a time by a mask of their depths
-/// ([`cleared`]).
-#[inline(always)]
-fn written(depth: &[f32], x0: i32, start: usize) -> impl Iterator<Item = (i32, usize)> {
-    depth.chunks(32).enumerate().flat_map(move |(run, depth)| {
-        let mut mask = !cleared(depth) & u32::MAX >> (32 - depth.len());
-        core::iter::from_fn(move || {
-            (mask != 0).then(|| {
-                let k = 32 * run + mask.trailing_zeros() as usize;
-                mask &= mask - 1;
-                (x0 + k as i32, start + k)
-            })
-        })
-    })
 }
 
 /// How far down a tile's list [`prefetch`] reaches: a walk takes a few hundred cycles, a

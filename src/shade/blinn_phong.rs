@@ -313,12 +313,7 @@ impl Phong {
         let n = n.normalize_or_zero();
         let n = V3::select(each(|i| !front[i]), n.scale([-1.0; N]), n);
         let v = (V3::splat(self.u.eye) - p).normalize_or_zero();
-        shade_lanes_in::<N, AVX2>(
-            &self.u,
-            &self.m,
-            [p, n, v],
-            each(|l| mask & (1 << l) != 0),
-        )
+        shade_lanes_in::<N, AVX2>(&self.u, &self.m, [p, n, v], each(|l| mask & (1 << l) != 0))
     }
 }
 

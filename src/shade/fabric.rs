@@ -167,11 +167,6 @@ impl<const LOOK: u8> FabricShader<LOOK> {
     /// in the same set.
     #[inline(always)]
     fn lit_lanes_in<const L: usize>(&self, f: Inputs<L>, mask: u32) -> [Vec3; L] {
-        let g = &self.model.grid;
-        let [dudx, dvdx, dudy, dvdy] = f.duv;
-        let cells = each(|i| filter::cells_per_pixel(dudx[i], dvdx[i], dudy[i], dvdy[i], g.ends, g.picks));
-        let pt = self.model.points_in(self.u.isa, f.u, f.v, cells, Self::FULL_MODEL);
-
         // Frame::at
         let geo = f.normal.normalize_or_zero();
         let n = geo.normalize_or_zero();
@@ -182,16 +177,20 @@ impl<const LOOK: u8> FabricShader<LOOK> {
         let b = geo
             .cross(t)
             .scale(each(|i| if f.handedness[i] < 0.0 { -1.0 } else { 1.0 }));
-
         let pos = f.position;
         let k2 = local((V3::splat(self.u.eye) - pos).normalize_or_zero(), [t, b, n]);
-        let mut c = V3::splat(self.u.ambient) * pt.color.scale(pt.ao);
+
+        let g = &self.model.grid;
+        let [dudx, dvdx, dudy, dvdy] = f.duv;
+        let cells = each(|i| filter::cells_per_pixel(dudx[i], dvdx[i], dudy[i], dvdy[i], g.ends, g.picks));
+        // The points straight into the struct every light reads, not copied there.
         let at = Surface {
-            pt,
+            pt: self.model.points_in(self.u.isa, f.u, f.v, cells, Self::FULL_MODEL),
             frame: [t, b, n],
             pos,
             k2,
         };
+        let mut c = V3::splat(self.u.ambient) * at.pt.color.scale(at.pt.ao);
         for l in &self.u.lights {
             self.light_in(l, &at, &mut c);
         }
