@@ -141,14 +141,15 @@ fn lookup<const N: usize>(p: &super::weave::Pattern, fi: [f32; N], fj: [f32; N])
         })
     };
     let (i, j) = (wrap(fi, p.w), wrap(fj, p.h));
-    let cell: [usize; N] = each(|k| j[k] as usize * p.w + i[k] as usize);
     // A repeat of up to 32 cells (plain weave, twills, satins) as the bits of one word: a
-    // variable shift a lane, where the table is a load a lane with its bounds check.
+    // variable shift a lane, where the table is a load a lane with its bounds check; its cell
+    // index (below 32) in 32-bit lanes, where `usize` ones take twice the registers.
     let up = if p.warp_up.len() <= 32 {
         let bits = p.warp_up.iter().rev().fold(0u32, |b, &up| b << 1 | up as u32);
-        each(|k| bits.wrapping_shr(cell[k] as u32) & 1 != 0)
+        let w = p.w as u32;
+        each(|k| bits.wrapping_shr(j[k] as u32 * w + i[k] as u32) & 1 != 0)
     } else {
-        each(|k| p.warp_up[cell[k]])
+        each(|k| p.warp_up[j[k] as usize * p.w + i[k] as usize])
     };
     (
         up,
