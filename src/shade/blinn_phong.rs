@@ -40,7 +40,7 @@ pub fn shade(u: &Uniforms, m: &BlinnPhong, p: Vec3, n: Vec3, v: Vec3) -> Vec3 {
 }
 
 /// [`shade`] for the `active` ones of `N` points at once: the same expressions lane by lane,
-/// with the one costly function, `pow`, run once for all lanes ([`math::pow`], SIMD).
+/// with the one costly function, `pow`, run once for all lanes ([`math::pow`](mod@math::pow), SIMD).
 /// Each lane equals the one-lane result bit for bit; inactive lanes return the ambient term.
 #[inline]
 pub fn shade_lanes<const N: usize>(
