@@ -66,10 +66,20 @@ fn shade_lanes_in<const N: usize, const AVX2: bool>(
     active: [bool; N],
 ) -> [Vec3; N] {
     let mut c = V3::splat(u.ambient * m.albedo);
+    let s = Surface { u, m, at, active };
     for l in &u.lights {
-        light_in::<N, AVX2>(u, m, l, &at, &active, &mut c);
+        light_in::<N, AVX2>(&s, l, &mut c);
     }
     each(|i| c.lane(i))
+}
+
+/// What every light of [`shade_lanes_in`] reads: the uniforms, the material, the points,
+/// normals and view directions in lanes, and which lanes are live.
+struct Surface<'a, const N: usize> {
+    u: &'a Uniforms,
+    m: &'a BlinnPhong,
+    at: [V3<N>; 3],
+    active: [bool; N],
 }
 
 /// One light's term of [`shade_lanes_in`], added into `c` where the light reaches, as a call
@@ -79,58 +89,32 @@ fn shade_lanes_in<const N: usize, const AVX2: bool>(
 /// across that call (the lit mask, `E`, `N·L`) into scalars, spilled and rebuilt one by one;
 /// here only `c` crosses a call, by reference.
 #[inline(always)]
-fn light_in<const N: usize, const AVX2: bool>(
-    u: &Uniforms,
-    m: &BlinnPhong,
-    l: &LightU,
-    at: &[V3<N>; 3],
-    active: &[bool; N],
-    c: &mut V3<N>,
-) {
+fn light_in<const N: usize, const AVX2: bool>(s: &Surface<'_, N>, l: &LightU, c: &mut V3<N>) {
     #[cfg(target_arch = "x86_64")]
     if AVX2 {
         // SAFETY: `AVX2` is true only inside the `_avx2` copies, which run only where the CPU
         // has AVX2.
-        return unsafe { light_avx2(u, m, l, at, active, c) };
+        return unsafe { light_avx2(s, l, c) };
     }
-    light_call(u, m, l, at, active, c)
+    light_call(s, l, c)
 }
 
 #[inline(never)]
-fn light_call<const N: usize>(
-    u: &Uniforms,
-    m: &BlinnPhong,
-    l: &LightU,
-    at: &[V3<N>; 3],
-    active: &[bool; N],
-    c: &mut V3<N>,
-) {
-    light(u, m, l, at, active, c)
+fn light_call<const N: usize>(s: &Surface<'_, N>, l: &LightU, c: &mut V3<N>) {
+    light(s, l, c)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
 #[inline(never)]
-fn light_avx2<const N: usize>(
-    u: &Uniforms,
-    m: &BlinnPhong,
-    l: &LightU,
-    at: &[V3<N>; 3],
-    active: &[bool; N],
-    c: &mut V3<N>,
-) {
-    light(u, m, l, at, active, c)
+fn light_avx2<const N: usize>(s: &Surface<'_, N>, l: &LightU, c: &mut V3<N>) {
+    light(s, l, c)
 }
 
 #[inline(always)]
-fn light<const N: usize>(
-    u: &Uniforms,
-    m: &BlinnPhong,
-    l: &LightU,
-    [pv, nv, vv]: &[V3<N>; 3],
-    active: &[bool; N],
-    c: &mut V3<N>,
-) {
+fn light<const N: usize>(s: &Surface<'_, N>, l: &LightU, c: &mut V3<N>) {
+    let (u, m, active) = (s.u, s.m, &s.active);
+    let [pv, nv, vv] = &s.at;
     let (ldir, e) = u.incident_lanes(l, *pv);
     let ndl = nv.dot(ldir);
     let lit: [bool; N] = each(|i| active[i] && ndl[i] > 0.0);
