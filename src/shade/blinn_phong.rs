@@ -40,8 +40,9 @@ pub fn shade(u: &Uniforms, m: &BlinnPhong, p: Vec3, n: Vec3, v: Vec3) -> Vec3 {
 }
 
 /// [`shade`] for the `active` ones of `N` points at once: the same expressions lane by lane,
-/// with the one costly function, `pow`, run once for all lanes ([`math::pow`](mod@math::pow), SIMD).
-/// Each lane equals the one-lane result bit for bit; inactive lanes return the ambient term.
+/// with the one costly function, `pow`, run once for all lanes
+/// ([`math::pow`](mod@math::pow), SIMD). Each lane equals the one-lane result bit for bit;
+/// inactive lanes return the ambient term.
 #[inline]
 pub fn shade_lanes<const N: usize>(
     u: &Uniforms,
@@ -85,9 +86,10 @@ struct Surface<'a, const N: usize> {
 /// One light's term of [`shade_lanes_in`], added into `c` where the light reaches, as a call
 /// of its own in the copy's instruction set, with `pow` inlined into it.
 ///
-/// With the light loop inline in the batch and `pow` a call, LLVM split the lanes that live
-/// across that call (the lit mask, `E`, `N·L`) into scalars, spilled and rebuilt one by one;
-/// here only `c` crosses a call, by reference.
+/// With the light loop inline in the batch and `pow` a call, the lanes that live across that
+/// call went through the stack a scalar at a time, as in the fabric's loop
+/// (`shade::fabric`'s `light_in`); here only `c` crosses a call, by reference. Phong's tile
+/// stage: 133.9 → 128.6 M instructions a frame.
 #[inline(always)]
 fn light_in<const N: usize, const AVX2: bool>(s: &Surface<'_, N>, l: &LightU, c: &mut V3<N>) {
     #[cfg(target_arch = "x86_64")]

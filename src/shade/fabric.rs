@@ -183,7 +183,7 @@ impl<const LOOK: u8> FabricShader<LOOK> {
         let g = &self.model.grid;
         let [dudx, dvdx, dudy, dvdy] = f.duv;
         let cells = each(|i| filter::cells_per_pixel(dudx[i], dvdx[i], dudy[i], dvdy[i], g.ends, g.picks));
-        // The points straight into the struct every light reads, not copied there.
+        // Built where every light reads them: copied there, a frame took 0.3 M instructions more.
         let at = Surface {
             pt: self.model.points_in(self.u.isa, f.u, f.v, cells, Self::FULL_MODEL),
             frame: [t, b, n],
@@ -203,8 +203,8 @@ impl<const LOOK: u8> FabricShader<LOOK> {
     ///
     /// Inline in the light loop, with the BRDF a call, LLVM kept the lanes that live across
     /// that call (the lit mask, `e`, `k1.z`, the frame) as 32 scalars each, spilled one by
-    /// one and rebuilt after it: four of every five instructions of the loop moved lanes.
-    /// Here only `c` crosses a call, by reference.
+    /// one and rebuilt after it: some 16 M of the loop's 18.4 M instructions a frame moved
+    /// lanes. Here only `c` crosses a call, by reference.
     #[inline(always)]
     fn light_in<const L: usize>(&self, l: &LightU, at: &Surface<L>, c: &mut V3<L>) {
         #[cfg(target_arch = "x86_64")]
