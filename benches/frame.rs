@@ -273,14 +273,12 @@ fn gather<S: Shader<Vertex = woven::mesh::Vertex>>(
                 let mut p = Pixels::<BATCH>::new();
                 let mut acc = 0.0;
                 for chunk in pixels.chunks(BATCH) {
-                    for (i, &(_, x, y, _)) in chunk.iter().enumerate() {
+                    let mut src = raster::gather::Sources::<BATCH>::new(&batch.tris[0], batch.vary_of(0));
+                    for (i, &(t, x, y, narrow)) in chunk.iter().enumerate() {
                         (p.x[i], p.y[i]) = (x, y);
+                        src.set(i, &batch.tris[t], batch.vary_of(t), narrow);
                     }
-                    let source = |i: usize| {
-                        let (t, _, _, narrow) = chunk[i];
-                        (&batch.tris[t], batch.vary_of(t), narrow)
-                    };
-                    raster::gather::fill::<S, BATCH>(isa, source, chunk.len(), &mut p);
+                    raster::gather::fill::<S, BATCH>(isa, &src, chunk.len(), &mut p);
                     acc += p.vary[0][0] + p.depth[chunk.len() - 1];
                 }
                 black_box(acc)

@@ -24,27 +24,75 @@ use super::setup::Triangle;
 use super::{MAX_VARYINGS, Shader};
 use crate::math::simd::Isa;
 
-/// Fills the lanes of `p`'s first `n` pixels (`1 ≤ n ≤ N`), whose `x` and `y` are set:
-/// `source(i)` is pixel `i`'s triangle, that triangle's varyings
+/// Where each lane of a batch comes from: the pixel's triangle, that triangle's varyings
 /// ([`super::setup::Batch::vary_of`]) and whether the pixel is *narrow*: covered by the
 /// triangle, with its edge values and its quad partners' all in `i32` range, so that they may
-/// be computed in `i32`. Lanes from `n` on hold values of no use.
+/// be computed in `i32`.
+///
+/// Set a lane at a time as pixels join a batch (`tile::shade_visible`, where the pixel's id
+/// is at hand), and read by the gather eight lanes at a time as arrays. Looked up in the
+/// gather through a closure, a lane's source cost ~45 instructions a pixel there (clamps,
+/// bounds checks, copies of each lane's entry); set here, it costs about 30 in the scan and
+/// a few in the gather: 1.1 M (phong) to 1.4 M (fabric) fewer instructions a frame.
+#[derive(Clone, Copy)]
+pub struct Sources<'a, const N: usize> {
+    tri: [&'a Triangle; N],
+    /// Each lane's first varying: `vary[i]` points at `len` or more floats that live for `'a`.
+    vary: [*const f32; N],
+    /// How many floats every lane's varyings hold at least: the invariant above, which
+    /// `set` checks.
+    len: usize,
+    narrow: [bool; N],
+    _vary: core::marker::PhantomData<&'a [f32]>,
+}
+
+impl<'a, const N: usize> Sources<'a, N> {
+    /// Every lane from `tri` and its varyings `vary`, and not narrow; the lanes set later must
+    /// bring as many varyings as `vary` has.
+    pub fn new(tri: &'a Triangle, vary: &'a [f32]) -> Self {
+        Sources {
+            tri: [tri; N],
+            vary: [vary.as_ptr(); N],
+            len: vary.len(),
+            narrow: [false; N],
+            _vary: core::marker::PhantomData,
+        }
+    }
+
+    /// Lane `i` from `tri`, its varyings `vary` (at least as many as [`Sources::new`]'s),
+    /// narrow or not.
+    #[inline(always)]
+    pub fn set(&mut self, i: usize, tri: &'a Triangle, vary: &'a [f32], narrow: bool) {
+        assert!(vary.len() >= self.len, "a triangle's varyings are cut short");
+        self.tri[i] = tri;
+        self.vary[i] = vary.as_ptr();
+        self.narrow[i] = narrow;
+    }
+
+    /// Lane `i`'s triangle, its varyings (the first [`Sources::new`]'s many) and whether it is
+    /// narrow.
+    #[inline(always)]
+    pub fn get(&self, i: usize) -> (&'a Triangle, &'a [f32], bool) {
+        // SAFETY: `vary[i]` points at `len` or more floats that live for `'a` (`set`).
+        let vary = unsafe { core::slice::from_raw_parts(self.vary[i], self.len) };
+        (self.tri[i], vary, self.narrow[i])
+    }
+}
+
+/// Fills the lanes of `p`'s first `n` pixels (`1 ≤ n ≤ N`), whose `x` and `y` are set, from
+/// their [`Sources`]. Lanes from `n` on hold values of no use.
 #[inline(always)]
-pub fn fill<'a, S: Shader, const N: usize>(
-    isa: Isa,
-    source: impl Fn(usize) -> (&'a Triangle, &'a [f32], bool),
-    n: usize,
-    p: &mut Pixels<N>,
-) {
-    debug_assert!((1..=N).contains(&n));
+pub fn fill<S: Shader, const N: usize>(isa: Isa, src: &Sources<'_, N>, n: usize, p: &mut Pixels<N>) {
+    assert!((1..=N).contains(&n), "a batch of 1..={N} pixels");
+    assert!(src.len >= 3 * S::VARYINGS, "a triangle's varyings are cut short");
     #[cfg(target_arch = "x86_64")]
     if isa.avx2() && N % 8 == 0 {
         // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
-        unsafe { avx2::fill::<S, N>(&source, n, p) };
+        unsafe { avx2::fill::<S, N>(src, n, p) };
         return;
     }
     let _ = isa;
-    rows::<S, N>(source, n, p);
+    rows::<S, N>(src, n, p);
 }
 
 /// Whether pixel `(x, y)` is narrow for `tri` ([`fill`]): covered by it, with its own and
@@ -61,14 +109,10 @@ pub fn is_narrow(tri: &Triangle, x: i32, y: i32) -> bool {
 /// interpolates a quad's lane) and turned into lanes at the end, its partners' derivative
 /// varyings written into their lanes as they come.
 #[inline(always)]
-pub fn rows<'a, S: Shader, const N: usize>(
-    source: impl Fn(usize) -> (&'a Triangle, &'a [f32], bool),
-    n: usize,
-    p: &mut Pixels<N>,
-) {
+pub fn rows<S: Shader, const N: usize>(src: &Sources<'_, N>, n: usize, p: &mut Pixels<N>) {
     let mut rows = [[0.0f32; MAX_VARYINGS]; N];
     for i in 0..n {
-        let (tri, vary, _) = source(i);
+        let (tri, vary, _) = src.get(i);
         let (x, y) = (p.x[i], p.y[i]);
         let e = fragment::pixel_edges(tri, x, y);
         let (bary, depth) = fragment::edges_depth(tri, e);
@@ -96,7 +140,7 @@ pub fn rows<'a, S: Shader, const N: usize>(
 mod avx2 {
     use super::super::fragment::{self, Pixels};
     use super::super::setup::Triangle;
-    use super::{MAX_VARYINGS, Shader};
+    use super::{MAX_VARYINGS, Shader, Sources};
     use core::arch::x86_64::{
         __m256, __m256i, _mm_cmpgt_epi32, _mm_loadu_ps, _mm_maskload_ps, _mm_set1_epi32, _mm_setr_epi32,
         _mm256_add_epi32, _mm256_add_ps, _mm256_and_si256, _mm256_castps_si256, _mm256_castps128_ps256,
@@ -111,16 +155,29 @@ mod avx2 {
     // the CPU has it.
 
     /// [`super::fill`] in AVX2, eight pixels at a time.
+    ///
+    /// SAFETY: `src.len` must be at least `3 · S::VARYINGS` (`super::fill` asserts it).
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-    pub fn fill<'a, S: Shader, const N: usize>(
-        source: &impl Fn(usize) -> (&'a Triangle, &'a [f32], bool),
-        n: usize,
-        p: &mut Pixels<N>,
-    ) {
+    pub unsafe fn fill<S: Shader, const N: usize>(src: &Sources<'_, N>, n: usize, p: &mut Pixels<N>) {
         const { assert!(N % 8 == 0) };
         for g in (0..n).step_by(8) {
-            eight::<S, N>(source, n, g, p);
+            // SAFETY: the caller's promise.
+            unsafe { eight::<S, N>(src, n, g, p) };
         }
+    }
+
+    /// Lanes `g..g + 8` of `a`, lane `n − 1` again where they pass `n`.
+    #[inline(always)]
+    fn group<T: Copy, const N: usize>(a: &[T; N], n: usize, g: usize) -> [T; 8] {
+        let mut out = [a[g]; 8];
+        if g + 8 <= n {
+            out.copy_from_slice(&a[g..g + 8]);
+        } else {
+            for (l, o) in out.iter_mut().enumerate() {
+                *o = a[(g + l).min(n - 1)];
+            }
+        }
+        out
     }
 
     // No closure here carries an intrinsic: a closure is compiled without its function's
@@ -307,32 +364,16 @@ mod avx2 {
     }
 
     /// Pixels `g..g + 8` of the batch (the last valid one again where they pass `n`).
+    ///
+    /// SAFETY: `src.len` must be at least `3 · S::VARYINGS`.
     #[inline(always)]
-    fn eight<'a, S: Shader, const N: usize>(
-        source: &impl Fn(usize) -> (&'a Triangle, &'a [f32], bool),
-        n: usize,
-        g: usize,
-        p: &mut Pixels<N>,
-    ) {
-        // A plain loop, not `array::from_fn`: LLVM left that closure out of line, and the
-        // pixels' sources went through memory (17.7 M instructions of a fabric frame).
-        let pixel = |l: usize| (g + l).min(n - 1);
-        let first = source(pixel(0));
-        let mut picked = [first; 8];
-        for l in 1..8 {
-            picked[l] = source(pixel(l));
-        }
-        let tris = picked.map(|(tri, _, _)| tri);
-        let mut vertices = [core::ptr::null::<f32>(); 8];
-        let (mut x, mut y) = ([0i32; 8], [0i32; 8]);
-        let mut narrow = true;
-        for (l, &(tri, vary, fits)) in picked.iter().enumerate() {
-            let i = pixel(l);
-            assert!(vary.len() >= 3 * S::VARYINGS, "a triangle's varyings are cut short");
-            (x[l], y[l]) = (p.x[i], p.y[i]);
-            narrow &= fits;
+    unsafe fn eight<S: Shader, const N: usize>(src: &Sources<'_, N>, n: usize, g: usize, p: &mut Pixels<N>) {
+        let tris = group(&src.tri, n, g);
+        let vertices = group(&src.vary, n, g);
+        let (x, y) = (group(&p.x, n, g), group(&p.y, n, g));
+        let narrow = group(&src.narrow, n, g).iter().all(|&b| b);
+        for (l, tri) in tris.iter().enumerate() {
             p.front[g + l] = tri.front;
-            vertices[l] = vary.as_ptr();
         }
         let edges = if narrow {
             // SAFETY: eight `i32` each.
@@ -471,16 +512,18 @@ mod tests {
                     }
                 }
                 seen[usize::from(narrow.iter().all(|&n| n))] += 1;
-                let source = |i: usize| {
-                    let t = picks[i].0;
-                    (&tris[t], &vary[3 * V * t..3 * V * (t + 1)], narrow[i])
-                };
+                let of = |t: usize| &vary[3 * V * t..3 * V * (t + 1)];
+                // The lanes past `n` keep another triangle's source, which no lane may read.
+                let mut src = Sources::<32>::new(&tris[39], of(39));
+                for (i, &(t, _, _)) in picks.iter().enumerate() {
+                    src.set(i, &tris[t], of(t), narrow[i]);
+                }
                 let fill_in = |simd: Simd| {
                     let mut p = Pixels::<32>::new();
                     for (i, &(_, x, y)) in picks.iter().enumerate() {
                         (p.x[i], p.y[i]) = (x, y);
                     }
-                    fill::<Wide<V>, 32>(simd.resolve().unwrap(), source, n, &mut p);
+                    fill::<Wide<V>, 32>(simd.resolve().unwrap(), &src, n, &mut p);
                     p
                 };
                 let want = fill_in(Simd::Baseline);
@@ -526,5 +569,25 @@ mod tests {
         check::<8>(&mut rng);
         check::<12>(&mut rng);
         check::<16>(&mut rng);
+    }
+
+    /// The gather reads each lane's varyings through a pointer, so both ends refuse varyings
+    /// too short: a lane with fewer than the first, and a batch with fewer than the shader's.
+    #[test]
+    #[should_panic(expected = "cut short")]
+    fn a_lane_with_fewer_varyings_is_refused() {
+        let tri = Triangle::for_test([[0, 0], [256, 0], [0, 256]]);
+        let (long, short) = ([0.0; 12], [0.0; 9]);
+        let mut src = Sources::<8>::new(&tri, &long);
+        src.set(3, &tri, &short, true);
+    }
+
+    #[test]
+    #[should_panic(expected = "cut short")]
+    fn a_batch_with_fewer_varyings_than_the_shader_is_refused() {
+        let tri = Triangle::for_test([[0, 0], [256, 0], [0, 256]]);
+        let vary = [0.0; 3 * 7];
+        let src = Sources::<8>::new(&tri, &vary);
+        fill::<Wide<8>, 8>(Isa::BASELINE, &src, 1, &mut Pixels::new());
     }
 }

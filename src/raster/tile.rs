@@ -318,11 +318,21 @@ fn shade_visible<S: Shader>(
     target: &mut Target<'_>,
     ids: &[u32],
 ) -> u64 {
+    // No triangle walked, no pixel written.
+    let Some(&none) = drawn.first() else {
+        return 0;
+    };
     let mut lanes = Pixels::<BATCH>::new();
-    // Each pixel's index in the tile's buffers, from which its triangle's id is read.
+    // Each pixel's index in the tile's buffers, and its triangle: looked up as the pixel
+    // joins the batch, where its id is at hand.
     let mut at = [0usize; BATCH];
-    let flush = |lanes: &mut Pixels<BATCH>, at: &[usize; BATCH], n: usize, color: &mut [glam::Vec3]| {
-        gather::fill::<S, BATCH>(shader.isa(), |i| source(drawn, ids[at[i]]), n, lanes);
+    let mut src = gather::Sources::<BATCH>::new(none.0, none.1);
+    let flush = |lanes: &mut Pixels<BATCH>,
+                 at: &[usize; BATCH],
+                 src: &gather::Sources<'_, BATCH>,
+                 n: usize,
+                 color: &mut [glam::Vec3]| {
+        gather::fill::<S, BATCH>(shader.isa(), src, n, lanes);
         let c = shader.pixels(lanes, u32::MAX >> (32 - n));
         for k in 0..n {
             color[at[k]] = c[k];
@@ -332,6 +342,7 @@ fn shade_visible<S: Shader>(
     let mut shaded = 0;
     for y in rect.y0..rect.y1 {
         let start = target.index(rect.x0, y);
+        let row_ids = &ids[start..start + rect.width()];
         // The pixels of the row that some triangle reached (the others' ids were never
         // written), left to right, found 32 at a time by a mask of their depths: a plain loop
         // over its bits, where an iterator cost twice the instructions a pixel.
@@ -341,27 +352,22 @@ fn shade_visible<S: Shader>(
             while mask != 0 {
                 let k = 32 * run + mask.trailing_zeros() as usize;
                 mask &= mask - 1;
+                let id = row_ids[k];
                 (lanes.x[n], lanes.y[n], at[n]) = (rect.x0 + k as i32, y, start + k);
+                let (tri, vary) = drawn[(id & !NARROW) as usize];
+                src.set(n, tri, vary, id & NARROW != 0);
                 n += 1;
                 if n == BATCH {
-                    flush(&mut lanes, &at, n, target.color);
+                    flush(&mut lanes, &at, &src, n, target.color);
                     n = 0;
                 }
             }
         }
     }
     if n > 0 {
-        flush(&mut lanes, &at, n, target.color);
+        flush(&mut lanes, &at, &src, n, target.color);
     }
     shaded
-}
-
-/// The triangle a visibility id names (its entry in the tile's [`Drawn`] table), its
-/// varyings, and whether the id is [`NARROW`].
-#[inline(always)]
-fn source<'a>(drawn: &[Drawn<'a>], id: u32) -> (&'a Triangle, &'a [f32], bool) {
-    let (tri, vary) = drawn[(id & !NARROW) as usize];
-    (tri, vary, id & NARROW != 0)
 }
 
 /// How far down a tile's list [`prefetch`] reaches: a walk takes a few hundred cycles, a
