@@ -165,6 +165,10 @@ impl<const LOOK: u8> FabricShader<LOOK> {
     /// [`Self::lit_lanes`]'s body, inlined into each instruction set's copy; the model's points
     /// ([`Model::points_in`]) and each light's term ([`Self::light_in`]) are calls of their own
     /// in the same set.
+    ///
+    /// A batch of 32 is one call, though its lane arrays spill: in four calls of 8 lanes, a
+    /// frame took 48% (aniso) and 67% (fabric) longer. LLVM unrolls loops of 8 before it
+    /// vectorises them, and leaves branches and scalar operations in what it then recovers.
     #[inline(always)]
     fn lit_lanes_in<const L: usize>(&self, f: Inputs<L>, mask: u32) -> [Vec3; L] {
         // Frame::at
