@@ -378,4 +378,50 @@ mod tests {
         }
         assert!((1500..4500).contains(&narrow), "{narrow} narrow walks of 5000");
     }
+
+    /// `fits_i32` is its definition: every pixel's edge values in the bounds, read one by one,
+    /// in `(i32::MIN, i32::MAX]`, on triangles and bounds whose values straddle that range.
+    #[test]
+    fn fits_i32_is_every_pixel_fitting() {
+        let mut rng = XorShift32(0x0f17_5132);
+        let mut seen = [0; 2];
+        for case in 0..20_000 {
+            let scale = [1 << 12, 1 << 16, 1 << 19, 1 << 22][case % 4];
+            let mut p = || {
+                let r = |rng: &mut XorShift32| (rng.bits() % (2 * scale as u32)) as i64 - scale;
+                [r(&mut rng), r(&mut rng)]
+            };
+            let mut tri = Triangle::for_test([p(), p(), p()]);
+            let mut c = |m: u32| (rng.bits() % m) as i32 - (m / 2) as i32;
+            let (x0, y0) = (c(4096), c(4096));
+            let (x1, y1) = (x0 + c(16).abs(), y0 + c(16).abs());
+            // A third of the cases moved so that one edge's least or greatest value is at
+            // either side of a bound of the range.
+            if case % 3 == 0 {
+                let e = &mut tri.edges[case / 3 % 3];
+                let values = (y0..=y1).flat_map(|y| (x0..=x1).map(move |x| (x, y)));
+                let (least, greatest) = values.fold((i64::MAX, i64::MIN), |(l, g), (x, y)| {
+                    (l.min(e.at(x, y)), g.max(e.at(x, y)))
+                });
+                let min = i64::from(i32::MIN);
+                let max = i64::from(i32::MAX);
+                e.c += match case / 9 % 4 {
+                    0 => min - least,
+                    1 => min + 1 - least,
+                    2 => max - greatest,
+                    _ => max + 1 - greatest,
+                };
+            }
+            let want = (y0..=y1).all(|y| {
+                (x0..=x1).all(|x| {
+                    tri.edges
+                        .iter()
+                        .all(|e| e.at(x, y) > i64::from(i32::MIN) && e.at(x, y) <= i64::from(i32::MAX))
+                })
+            });
+            assert_eq!(fits_i32(&tri, [x0, y0, x1, y1]), want, "case {case}");
+            seen[usize::from(want)] += 1;
+        }
+        assert!(seen[0] > 1000 && seen[1] > 1000, "fitting and not: {seen:?}");
+    }
 }
