@@ -371,7 +371,7 @@ mod avx2 {
         let tris = group(&src.tri, n, g);
         let vertices = group(&src.vary, n, g);
         let (x, y) = (group(&p.x, n, g), group(&p.y, n, g));
-        let narrow = group(&src.narrow, n, g).iter().all(|&b| b);
+        let narrow = crate::math::lanes::all(group(&src.narrow, n, g));
         for (l, tri) in tris.iter().enumerate() {
             p.front[g + l] = tri.front;
         }

@@ -7,7 +7,7 @@
 
 use super::{LightU, Uniforms, facing_normal};
 use crate::math;
-use crate::math::lanes::{V3, each, select};
+use crate::math::lanes::{V3, any, each, select};
 use crate::math::simd::Isa;
 use crate::mesh::Vertex;
 use crate::raster::vertex::BATCH;
@@ -120,7 +120,7 @@ fn light<const N: usize>(s: &Surface<'_, N>, l: &LightU, c: &mut V3<N>) {
     let (ldir, e) = u.incident_lanes(l, *pv);
     let ndl = nv.dot(ldir);
     let lit: [bool; N] = each(|i| active[i] && ndl[i] > 0.0);
-    if !lit.contains(&true) {
+    if !any(lit) {
         return;
     }
     let h = (ldir + *vv).normalize_or_zero();

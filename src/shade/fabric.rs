@@ -10,7 +10,7 @@ use super::{LightU, Uniforms, facing_normal};
 use crate::fabric::lanes::Points;
 use crate::fabric::model::{Model, Point};
 use crate::fabric::{Yarn, filter, noise};
-use crate::math::lanes::{V3, each};
+use crate::math::lanes::{V3, any, each};
 use crate::math::simd::Isa;
 use crate::mesh::Vertex;
 use crate::raster::{ClipVertex, Encoding, Fragment, Pixels, Shader};
@@ -236,7 +236,7 @@ impl<const LOOK: u8> FabricShader<LOOK> {
         let (dir, e) = self.u.incident_lanes(l, at.pos);
         let k1 = local(dir, at.frame);
         let lit = each(|i| k1.z[i] > 0.0);
-        if !lit.contains(&true) {
+        if !any(lit) {
             return;
         }
         let add = self.model.brdf_lanes(&at.pt, k1, at.k2, Self::FULL_MODEL) * e.scale(k1.z);
