@@ -98,8 +98,10 @@ pub trait Shader: Sync {
     /// for all but the last few. A shader may override it to work in SIMD lanes; each output
     /// must then equal [`Shader::vertex`] bit for bit.
     #[inline]
-    fn vertices(&self, v: &[Self::Vertex; vertex::BATCH]) -> [ClipVertex; vertex::BATCH] {
-        core::array::from_fn(|i| self.vertex(&v[i]))
+    fn vertices(&self, v: &[Self::Vertex; vertex::BATCH], out: &mut [ClipVertex; vertex::BATCH]) {
+        for (o, v) in out.iter_mut().zip(v) {
+            *o = self.vertex(v);
+        }
     }
     /// Colour of one covered pixel. Called only for pixels that pass the depth test.
     fn fragment(&self, f: &Fragment<'_>) -> Vec3;

@@ -41,11 +41,16 @@ pub fn run_into<S: Shader>(shader: &S, vertices: &[S::Vertex], out: &mut Vec<Cli
     out.par_chunks_mut(BATCH)
         .zip(vertices.par_chunks(BATCH))
         .with_min_len(128)
-        .for_each(|(o, v)| match <&[S::Vertex; BATCH]>::try_from(v) {
-            Ok(batch) => o.copy_from_slice(&shader.vertices(batch)),
-            Err(_) => {
-                for (o, v) in o.iter_mut().zip(v) {
-                    *o = shader.vertex(v);
+        .for_each(|(o, v)| {
+            match (
+                <&[S::Vertex; BATCH]>::try_from(v),
+                <&mut [ClipVertex; BATCH]>::try_from(&mut *o),
+            ) {
+                (Ok(batch), Ok(out)) => shader.vertices(batch, out),
+                _ => {
+                    for (o, v) in o.iter_mut().zip(v) {
+                        *o = shader.vertex(v);
+                    }
                 }
             }
         });

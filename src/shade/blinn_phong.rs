@@ -155,13 +155,13 @@ impl Shader for Gouraud {
 
     /// Both sides of eight vertices in one 16-lane [`shade_lanes`] call: lane `i` is the front
     /// of vertex `i`, lane `8 + i` its back, each equal to [`shade`] of that side.
-    fn vertices(&self, v: &[Vertex; BATCH]) -> [ClipVertex; BATCH] {
+    fn vertices(&self, v: &[Vertex; BATCH], out: &mut [ClipVertex; BATCH]) {
         #[cfg(target_arch = "x86_64")]
         if self.u.isa.avx2() {
             // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
-            return unsafe { self.vertices_avx2(v) };
+            return unsafe { self.vertices_avx2(v, out) };
         }
-        self.vertices_in::<false>(v)
+        self.vertices_in::<false>(v, out)
     }
 
     #[inline]
@@ -188,12 +188,12 @@ impl Gouraud {
     /// [`Shader::vertices`] compiled for AVX2 (`math::simd`).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-    fn vertices_avx2(&self, v: &[Vertex; BATCH]) -> [ClipVertex; BATCH] {
-        self.vertices_in::<true>(v)
+    fn vertices_avx2(&self, v: &[Vertex; BATCH], out: &mut [ClipVertex; BATCH]) {
+        self.vertices_in::<true>(v, out)
     }
 
     #[inline(always)]
-    fn vertices_in<const AVX2: bool>(&self, v: &[Vertex; BATCH]) -> [ClipVertex; BATCH] {
+    fn vertices_in<const AVX2: bool>(&self, v: &[Vertex; BATCH], out: &mut [ClipVertex; BATCH]) {
         let side = |i: usize| &v[i % BATCH];
         let p = V3::from_vecs(core::array::from_fn(|i| side(i).position));
         let n = V3::from_vecs(core::array::from_fn(|i| {
@@ -202,12 +202,11 @@ impl Gouraud {
         // `shade`'s view vector, in lanes: `V3` is glam's arithmetic, operation for operation.
         let view = (V3::splat(self.u.eye) - p).normalize_or_zero();
         let c = shade_lanes_in::<{ 2 * BATCH }, AVX2>(&self.u, &self.m, [p, n, view], [true; 2 * BATCH]);
-        core::array::from_fn(|i| {
-            let mut out = self.u.clip(&v[i]);
+        for (i, out) in out.iter_mut().enumerate() {
+            *out = self.u.clip(&v[i]);
             out.vary[..3].copy_from_slice(&c[i].to_array());
             out.vary[3..6].copy_from_slice(&c[BATCH + i].to_array());
-            out
-        })
+        }
     }
 }
 
@@ -339,7 +338,8 @@ mod tests {
                 uv: Vec2::ZERO,
                 tangent: Vec4::X,
             });
-            let batch = gouraud.vertices(&v);
+            let mut batch = [ClipVertex::new(Vec4::NAN); BATCH];
+            gouraud.vertices(&v, &mut batch);
             for i in 0..BATCH {
                 assert_eq!(batch[i], gouraud.vertex(&v[i]), "batch {k}, vertex {i}");
             }
