@@ -94,9 +94,9 @@ pub trait Shader: Sync {
 
     /// Clip-space position and varyings of one vertex.
     fn vertex(&self, v: &Self::Vertex) -> ClipVertex;
-    /// [`Shader::vertex`] of a batch of [`vertex::BATCH`] vertices: what the vertex stage calls
-    /// for all but the last few. A shader may override it to work in SIMD lanes; each output
-    /// must then equal [`Shader::vertex`] bit for bit.
+    /// [`Shader::vertex`] of a batch of [`vertex::BATCH`] vertices into `out`, in place: what
+    /// the vertex stage calls for all but the last few. A shader may override it to work in
+    /// SIMD lanes; each output must then equal [`Shader::vertex`] bit for bit.
     #[inline]
     fn vertices(&self, v: &[Self::Vertex; vertex::BATCH], out: &mut [ClipVertex; vertex::BATCH]) {
         for (o, v) in out.iter_mut().zip(v) {

@@ -29,8 +29,9 @@ pub fn run<S: Shader>(shader: &S, vertices: &[S::Vertex]) -> Vec<ClipVertex> {
     out
 }
 
-/// Vertices per [`Shader::vertices`] call.
-pub const BATCH: usize = 8;
+/// Vertices per [`Shader::vertices`] call: 16, so that Gouraud's lights run in 16 lanes
+/// (LLVM compiles its `pow` over 8 lanes into more instructions than over 16).
+pub const BATCH: usize = 16;
 
 /// [`run`] into a buffer kept from frame to frame (the order is the vertices' order).
 pub fn run_into<S: Shader>(shader: &S, vertices: &[S::Vertex], out: &mut Vec<ClipVertex>) {

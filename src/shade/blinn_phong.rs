@@ -66,15 +66,29 @@ fn shade_lanes_in<const N: usize, const AVX2: bool>(
     at: [V3<N>; 3],
     active: [bool; N],
 ) -> [Vec3; N] {
-    let mut c = V3::splat(u.ambient * m.albedo);
-    let s = Surface { u, m, at, active };
-    for l in &u.lights {
-        light_in::<N, AVX2>(&s, l, &mut c);
-    }
+    let [c] = shade_sides_in::<N, 1, AVX2>(u, m, at, active);
     each(|i| c.lane(i))
 }
 
-/// What every light of [`shade_lanes_in`] reads: the uniforms, the material, the points,
+/// The colour of each lane on `SIDES` sides: with one, the side whose normal is given; with
+/// two, that side and then its back, whose normal is the negated one (Gouraud's vertices,
+/// which light both).
+#[inline(always)]
+fn shade_sides_in<const N: usize, const SIDES: usize, const AVX2: bool>(
+    u: &Uniforms,
+    m: &BlinnPhong,
+    at: [V3<N>; 3],
+    active: [bool; N],
+) -> [V3<N>; SIDES] {
+    let mut c = [V3::splat(u.ambient * m.albedo); SIDES];
+    let s = Surface { u, m, at, active };
+    for l in &u.lights {
+        light_in::<N, SIDES, AVX2>(&s, l, &mut c);
+    }
+    c
+}
+
+/// What every light of [`shade_sides_in`] reads: the uniforms, the material, the points,
 /// normals and view directions in lanes, and which lanes are live.
 struct Surface<'a, const N: usize> {
     u: &'a Uniforms,
@@ -83,7 +97,7 @@ struct Surface<'a, const N: usize> {
     active: [bool; N],
 }
 
-/// One light's term of [`shade_lanes_in`], added into `c` where the light reaches, as a call
+/// One light's term of [`shade_sides_in`], added into `c` where the light reaches, as a call
 /// of its own in the copy's instruction set, with `pow` inlined into it.
 ///
 /// With the light loop inline in the batch and `pow` a call, the lanes that live across that
@@ -91,7 +105,11 @@ struct Surface<'a, const N: usize> {
 /// (`shade::fabric`'s `light_in`); here only `c` crosses a call, by reference. Phong's tile
 /// stage: 133.9 → 128.6 M instructions a frame.
 #[inline(always)]
-fn light_in<const N: usize, const AVX2: bool>(s: &Surface<'_, N>, l: &LightU, c: &mut V3<N>) {
+fn light_in<const N: usize, const SIDES: usize, const AVX2: bool>(
+    s: &Surface<'_, N>,
+    l: &LightU,
+    c: &mut [V3<N>; SIDES],
+) {
     #[cfg(target_arch = "x86_64")]
     if AVX2 {
         // SAFETY: `AVX2` is true only inside the `_avx2` copies, which run only where the CPU
@@ -102,34 +120,65 @@ fn light_in<const N: usize, const AVX2: bool>(s: &Surface<'_, N>, l: &LightU, c:
 }
 
 #[inline(never)]
-fn light_call<const N: usize>(s: &Surface<'_, N>, l: &LightU, c: &mut V3<N>) {
+fn light_call<const N: usize, const SIDES: usize>(s: &Surface<'_, N>, l: &LightU, c: &mut [V3<N>; SIDES]) {
     light(s, l, c)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
 #[inline(never)]
-fn light_avx2<const N: usize>(s: &Surface<'_, N>, l: &LightU, c: &mut V3<N>) {
+fn light_avx2<const N: usize, const SIDES: usize>(s: &Surface<'_, N>, l: &LightU, c: &mut [V3<N>; SIDES]) {
     light(s, l, c)
 }
 
+/// The model's light term, `E · (albedo · N·L + specular · max(0, N·H)^shininess)` where
+/// `N·L > 0`.
+///
+/// Two sides share one evaluation: the back's normal is `−n`, and negation is exact in every
+/// product and sum of a dot product, so the back's `N·L` and `N·H` are exactly `−N·L` and
+/// `−N·H` of the front. At most one side of a lane is lit, so the term is evaluated once, on
+/// the lit side's values, and added to that side: the bits of two one-sided calls at half
+/// the work. Gouraud's vertex stage, which lights both sides of every vertex, took 1.29 ms
+/// a frame of the bench scene at 1 thread with a lane a side, 0.77 ms with a lane a vertex.
 #[inline(always)]
-fn light<const N: usize>(s: &Surface<'_, N>, l: &LightU, c: &mut V3<N>) {
+fn light<const N: usize, const SIDES: usize>(s: &Surface<'_, N>, l: &LightU, c: &mut [V3<N>; SIDES]) {
+    const { assert!(SIDES == 1 || SIDES == 2) };
     let (u, m, active) = (s.u, s.m, &s.active);
     let [pv, nv, vv] = &s.at;
     let (ldir, e) = u.incident_lanes(l, *pv);
     let ndl = nv.dot(ldir);
+    let front: [bool; N] = each(|i| ndl[i] > 0.0);
+    let ndl = on_lit_side::<N, SIDES>(front, ndl);
     let lit: [bool; N] = each(|i| active[i] && ndl[i] > 0.0);
     if !any(lit) {
         return;
     }
     let h = (ldir + *vv).normalize_or_zero();
-    let ndh = nv.dot(h);
+    let ndh = on_lit_side::<N, SIDES>(front, nv.dot(h));
     // Unlit lanes raise ½ to the shininess: a dummy on pow's fast path, never used.
     let ndh = select(lit, each(|i| ndh[i].max(0.0)), [0.5; N]);
     let spec = math::pow::pow_lanes_inline(ndh, [m.shininess; N]);
     let add = e * (V3::splat(m.albedo).scale(ndl) + V3::splat(m.specular).scale(spec));
-    *c = V3::select(lit, *c + add, *c);
+    for (k, c) in c.iter_mut().enumerate() {
+        // With one side, a lit lane is a front one.
+        let here = if SIDES == 1 {
+            lit
+        } else {
+            each(|i| lit[i] && front[i] == (k == 0))
+        };
+        *c = V3::select(here, *c + add, *c);
+    }
+}
+
+/// A dot product with the normal, as the side of each lane that `front` says can be lit sees
+/// it: the back's is the negation (see [`light`]).
+#[inline(always)]
+fn on_lit_side<const N: usize, const SIDES: usize>(front: [bool; N], x: [f32; N]) -> [f32; N] {
+    if SIDES == 1 {
+        x
+    } else {
+        select(front, x, each(|i| -x[i]))
+    }
 }
 
 /// Table 1, "Gouraud shading". Varyings: front colour (0..3), back colour (3..6): the vertex
@@ -153,8 +202,8 @@ impl Shader for Gouraud {
         out
     }
 
-    /// Both sides of eight vertices in one 16-lane [`shade_lanes`] call: lane `i` is the front
-    /// of vertex `i`, lane `8 + i` its back, each equal to [`shade`] of that side.
+    /// Both sides of a batch's vertices in one call of a lane a vertex, which lights each
+    /// lane on the side a light reaches ([`light`]): each side equal to [`shade`] of that side.
     fn vertices(&self, v: &[Vertex; BATCH], out: &mut [ClipVertex; BATCH]) {
         #[cfg(target_arch = "x86_64")]
         if self.u.isa.avx2() {
@@ -194,18 +243,15 @@ impl Gouraud {
 
     #[inline(always)]
     fn vertices_in<const AVX2: bool>(&self, v: &[Vertex; BATCH], out: &mut [ClipVertex; BATCH]) {
-        let side = |i: usize| &v[i % BATCH];
-        let p = V3::from_vecs(core::array::from_fn(|i| side(i).position));
-        let n = V3::from_vecs(core::array::from_fn(|i| {
-            if i < BATCH { side(i).normal } else { -side(i).normal }
-        }));
+        let p = V3::from_vecs(core::array::from_fn(|i| v[i].position));
+        let n = V3::from_vecs(core::array::from_fn(|i| v[i].normal));
         // `shade`'s view vector, in lanes: `V3` is glam's arithmetic, operation for operation.
         let view = (V3::splat(self.u.eye) - p).normalize_or_zero();
-        let c = shade_lanes_in::<{ 2 * BATCH }, AVX2>(&self.u, &self.m, [p, n, view], [true; 2 * BATCH]);
+        let [front, back] = shade_sides_in::<BATCH, 2, AVX2>(&self.u, &self.m, [p, n, view], [true; BATCH]);
         for (i, out) in out.iter_mut().enumerate() {
             *out = self.u.clip(&v[i]);
-            out.vary[..3].copy_from_slice(&c[i].to_array());
-            out.vary[3..6].copy_from_slice(&c[BATCH + i].to_array());
+            out.vary[..3].copy_from_slice(&front.lane(i).to_array());
+            out.vary[3..6].copy_from_slice(&back.lane(i).to_array());
         }
     }
 }
@@ -341,7 +387,13 @@ mod tests {
             let mut batch = [ClipVertex::new(Vec4::NAN); BATCH];
             gouraud.vertices(&v, &mut batch);
             for i in 0..BATCH {
-                assert_eq!(batch[i], gouraud.vertex(&v[i]), "batch {k}, vertex {i}");
+                let one = gouraud.vertex(&v[i]);
+                assert_eq!(batch[i].pos, one.pos, "batch {k}, vertex {i}");
+                assert_eq!(
+                    batch[i].vary.map(f32::to_bits),
+                    one.vary.map(f32::to_bits),
+                    "batch {k}, vertex {i}"
+                );
             }
             let p = v.map(|v| v.position);
             let n = v.map(|v| v.normal.normalize_or_zero());
