@@ -223,7 +223,7 @@ pub fn run_binned<S: Shader>(
                 stats.triangles_in += 1;
                 let pre = Corners {
                     codes: t.map(|i| codes[i]),
-                    snapped: t.map(|i| snapped[i]),
+                    snapped: t.map(|i| &snapped[i]),
                 };
                 clip_and_setup::<S>(&vol, v, &pre, cfg, out, &mut stats);
             }
@@ -245,10 +245,12 @@ pub fn clip_volume(cfg: &RasterConfig) -> ClipVolume {
     ClipVolume::new(gx, gy)
 }
 
-/// What [`run_binned`] knows of a triangle's three vertices before clipping it.
-pub struct Corners {
+/// What [`run_binned`] knows of a triangle's three vertices before clipping it. The snaps are
+/// borrowed: copied into the stack per triangle, their narrow stores and wide reloads stalled
+/// on store forwarding (clip, setup and binning of the bench scene, 1 thread: 2.61 → 2.06 ms).
+pub struct Corners<'a> {
     pub codes: [u8; 3],
-    pub snapped: [Snapped; 3],
+    pub snapped: [&'a Snapped; 3],
 }
 
 /// Clips one triangle (whose vertices' outcodes and snaps are `pre`) and appends the set-up
@@ -257,14 +259,14 @@ pub struct Corners {
 pub fn clip_and_setup<S: Shader>(
     vol: &ClipVolume,
     v: [&ClipVertex; 3],
-    pre: &Corners,
+    pre: &Corners<'_>,
     cfg: &RasterConfig,
     out: &mut Batch,
     stats: &mut Stats,
 ) {
     debug_assert_eq!(out.nvary, S::VARYINGS);
     let codes = pre.codes;
-    let mut push = |piece: [&ClipVertex; 3], snapped: [Snapped; 3], stats: &mut Stats| {
+    let mut push = |piece: [&ClipVertex; 3], snapped: [&Snapped; 3], stats: &mut Stats| {
         if let Some((t, order)) = setup(snapped, cfg) {
             out.tris.push(t);
             for i in order {
@@ -281,7 +283,8 @@ pub fn clip_and_setup<S: Shader>(
             let poly = clip::clip_triangle(vol, v, codes[0] | codes[1] | codes[2], S::VARYINGS);
             for i in 1..poly.len.saturating_sub(1) {
                 let piece = [&poly.verts[0], &poly.verts[i], &poly.verts[i + 1]];
-                push(piece, piece.map(|v| snap(v, cfg)), stats);
+                let snapped = piece.map(|v| snap(v, cfg));
+                push(piece, [&snapped[0], &snapped[1], &snapped[2]], stats);
             }
         }
     }
@@ -325,7 +328,7 @@ fn snap(v: &ClipVertex, cfg: &RasterConfig) -> Snapped {
 /// Sets up one triangle that lies inside the clip volume, from its snapped vertices, and gives
 /// the order of its vertices in it (the order of its varyings). `None` if it has zero area, is
 /// culled, or covers no pixel centre of the viewport.
-pub fn setup(s: [Snapped; 3], cfg: &RasterConfig) -> Option<(Triangle, [usize; 3])> {
+pub fn setup(s: [&Snapped; 3], cfg: &RasterConfig) -> Option<(Triangle, [usize; 3])> {
     let area = doubled_area(s.map(|s| s.p));
     if area == 0 {
         return None;
