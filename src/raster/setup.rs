@@ -328,6 +328,11 @@ fn snap(v: &ClipVertex, cfg: &RasterConfig) -> Snapped {
 /// Sets up one triangle that lies inside the clip volume, from its snapped vertices, and gives
 /// the order of its vertices in it (the order of its varyings). `None` if it has zero area, is
 /// culled, or covers no pixel centre of the viewport.
+///
+/// Inlined into its caller, so that the triangle is stored once, into the batch: returned
+/// through the stack, its narrow field stores stalled the wide loads that copied it into
+/// the batch (clip, setup and binning at 1 thread: 1.99 → 1.72 ms for gouraud).
+#[inline(always)]
 pub fn setup(s: [&Snapped; 3], cfg: &RasterConfig) -> Option<(Triangle, [usize; 3])> {
     let area = doubled_area(s.map(|s| s.p));
     if area == 0 {
