@@ -2,7 +2,8 @@
 //! instruction set), each mode's shading kernel over a fixed batch of fragments (and of pixels
 //! in lanes, as the deferred tiles hand them over), the shading pass's gather of a frame's
 //! visible pixels into those lanes, the raster-only frame, and the stages
-//! before shading (vertex, clip + setup, binning), so that any change shows its cost.
+//! before shading (vertex, clip + setup, binning) and the sRGB encoder, so that any change
+//! shows its cost.
 //! `woven bench` is the product-level benchmark (Table 1); these are for looking at one piece.
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -334,9 +335,36 @@ fn pow(c: &mut Criterion) {
     c.bench_function("pow16k/lanes8", |b| b.iter(|| lanes::<8>(&x, &y)));
 }
 
+/// The sRGB encoder over the linear colours of the fabric frame of the bench scene (each
+/// byte decoded back, so that the values fall where the frame's do, background included),
+/// in every instruction set this machine has.
+fn encode(c: &mut Criterion) {
+    let (s, mesh, cfg) = scene();
+    let shader = FabricShader::<FULL> {
+        u: Uniforms::new(&s),
+        model: Model::new(&s.fabric),
+    };
+    let image = run(&shader, &mesh, &cfg, &RenderOptions::default()).image;
+    let linear: Vec<f32> = image
+        .as_raw()
+        .iter()
+        .map(|&b| woven::color::decode_channel(b))
+        .collect();
+    let mut out = vec![0u8; linear.len()];
+    for simd in Simd::available() {
+        let isa = simd.resolve().unwrap();
+        c.bench_function(&format!("encode/frame/{}", simd.name()), |b| {
+            b.iter(|| {
+                woven::color::encode_slice(isa, black_box(&linear), &mut out);
+                black_box(out[out.len() / 2])
+            })
+        });
+    }
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20);
-    targets = frames, kernels, gathers, front_end, pow
+    targets = frames, kernels, gathers, front_end, pow, encode
 }
 criterion_main!(benches);
