@@ -109,38 +109,54 @@ pub fn resolve_pixel<S: Shader>(shader: &S, c: Vec3) -> [u8; 3] {
     }
 }
 
-/// [`resolve_row`] of an sRGB shader, in runs of 16 pixels. The row is resolved in place
+/// Pixels per run of [`resolve_row_srgb`].
+const RUN: usize = 16;
+
+/// The clear colour's bytes ([`resolve_pixel`]), alone and as a run of [`RUN`] pixels: made
+/// once per frame. Made per row, the run's 48 one-byte stores stalled the wide loads that
+/// copied it into the row (store forwarding).
+pub struct Clear {
+    px: [u8; 3],
+    run: [u8; 3 * RUN],
+}
+
+impl Clear {
+    pub fn new<S: Shader>(shader: &S, clear: Vec3) -> Clear {
+        let px = resolve_pixel(shader, clear);
+        Clear {
+            px,
+            run: core::array::from_fn(|i| px[i % 3]),
+        }
+    }
+}
+
+/// [`resolve_row`] of an sRGB shader, in runs of [`RUN`] pixels. The row is resolved in place
 /// (nothing to do for the usual identity resolve) and read as its floats. A run that no
 /// triangle reached ([`cleared`]) takes the clear colour's 48 bytes in one copy; any other
 /// is encoded together ([`color::encode_slice`], eight channels at a time where the shader's
 /// [`Shader::isa`] has AVX2), then its unwritten pixels get the clear colour's bytes. Each
 /// byte is [`resolve_pixel`]'s: the same resolve and per-channel encoding.
-fn resolve_row_srgb<S: Shader>(shader: &S, src: &mut [Vec3], unwritten: Option<(&[f32], Vec3)>, dst: &mut [u8]) {
-    const RUN: usize = 16;
+fn resolve_row_srgb<S: Shader>(shader: &S, src: &mut [Vec3], unwritten: Option<(&[f32], &Clear)>, dst: &mut [u8]) {
     let isa = shader.isa();
-    let background = unwritten.map(|(_, clear)| {
-        let px = resolve_pixel(shader, clear);
-        core::array::from_fn::<u8, { 3 * RUN }, _>(|i| px[i % 3])
-    });
     for c in src.iter_mut() {
         *c = shader.resolve(*c);
     }
     let flat: &[f32] = bytemuck::cast_slice(src);
     for (run, (flat, dst)) in flat.chunks(3 * RUN).zip(dst.chunks_mut(3 * RUN)).enumerate() {
         let mut fill = 0u32;
-        if let (Some((depth, _)), Some(background)) = (unwritten, &background) {
+        if let Some((depth, clear)) = unwritten {
             fill = cleared(&depth[run * RUN..run * RUN + flat.len() / 3]);
             // Most of a frame is background, in long runs: no need to encode those.
             if fill == u32::MAX >> (32 - flat.len() / 3) {
-                dst.copy_from_slice(&background[..dst.len()]);
+                dst.copy_from_slice(&clear.run[..dst.len()]);
                 continue;
             }
         }
         color::encode_slice(isa, flat, dst);
-        if let Some(background) = &background {
+        if let Some((_, clear)) = unwritten {
             while fill != 0 {
                 let i = 3 * fill.trailing_zeros() as usize;
-                dst[i..i + 3].copy_from_slice(&background[..3]);
+                dst[i..i + 3].copy_from_slice(&clear.px);
                 fill &= fill - 1;
             }
         }
@@ -151,15 +167,15 @@ fn resolve_row_srgb<S: Shader>(shader: &S, src: &mut [Vec3], unwritten: Option<(
 /// The row's colours are scratch afterwards: sRGB shaders resolve them in place.
 ///
 /// With `unwritten = Some((depth, clear))` a pixel whose depth is still [`DEPTH_CLEAR`] is the
-/// clear colour whatever its colour entry holds: with a LESS test every written pixel has a
+/// clear colour ([`Clear`]) whatever its colour entry holds: with a LESS test every written pixel has a
 /// finite depth (z/w ≤ 1 after clipping), so the colour buffer need not be cleared. Such
-/// pixels get the clear colour's bytes, encoded once per row. sRGB shaders encode the others
+/// pixels get the clear colour's bytes, encoded once per frame. sRGB shaders encode the others
 /// in runs (`resolve_row_srgb`); display-referred ones (the debug views) one by one, and
 /// without a depth test (blending, the overdraw view), where neighbouring pixels are often
 /// equal, through a cache of the last encoded value keyed on the exact bits. On the lit
 /// surface that cache measured slower than encoding every pixel.
 #[inline]
-pub fn resolve_row<S: Shader>(shader: &S, src: &mut [Vec3], unwritten: Option<(&[f32], Vec3)>, dst: &mut [u8]) {
+pub fn resolve_row<S: Shader>(shader: &S, src: &mut [Vec3], unwritten: Option<(&[f32], &Clear)>, dst: &mut [u8]) {
     if S::ENCODING == Encoding::Srgb {
         return resolve_row_srgb(shader, src, unwritten, dst);
     }
@@ -167,10 +183,9 @@ pub fn resolve_row<S: Shader>(shader: &S, src: &mut [Vec3], unwritten: Option<(&
     if let Some((depth, clear)) = unwritten {
         // The background comes in runs, the surface hardly ever repeats a colour (lit or
         // interpolated), so written pixels are encoded without looking for one.
-        let background = resolve_pixel(shader, clear);
         for ((out, &c), &d) in dst.zip(&*src).zip(depth) {
             let px = if d == DEPTH_CLEAR {
-                background
+                clear.px
             } else {
                 resolve_pixel(shader, c)
             };

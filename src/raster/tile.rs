@@ -21,7 +21,7 @@ use super::occlude;
 use super::quad32;
 use super::setup::{Batch, Triangle};
 use super::step::{self, Step, Stepper, Stepper32};
-use super::target::{Buffers, cleared, resolve_row};
+use super::target::{Buffers, Clear, cleared, resolve_row};
 use super::{Blend, RasterConfig, Shader};
 use crate::math::simd::Isa;
 use rayon::prelude::*;
@@ -112,6 +112,7 @@ pub fn render<S: Shader>(
         }
     };
     let canvas = &canvas;
+    let clear = Clear::new(shader, shader.clear_color());
     // One task per tile (`with_max_len(1)`): rayon's default split hands each thread long runs
     // of neighbouring tiles, and the frame ended with one thread alone on the cloth's dense
     // rows. Drawing the heaviest tiles first instead (by binned triangles) measured slower.
@@ -127,7 +128,7 @@ pub fn render<S: Shader>(
             let Buffers { color, depth, .. } = buf;
             for y in 0..rect.height() {
                 let row = y * stride..y * stride + w;
-                let unwritten = uncleared::<S>().then(|| (&depth[row.clone()], shader.clear_color()));
+                let unwritten = uncleared::<S>().then(|| (&depth[row.clone()], &clear));
                 // SAFETY: task `t` is the only one that draws tile `t`.
                 resolve_row(shader, &mut color[row], unwritten, unsafe { canvas.row(rect, y) });
             }
