@@ -6,7 +6,7 @@
 //! per batch of work, so that the choice is made once per batch and the build stays quick:
 //! the lit fabric modes' batches of pixels and their terms per light ([`crate::shade::fabric`]),
 //! and the model's points they call ([`crate::fabric::model::Model::points_in`]),
-//! Phong's batches, Gouraud's 8 vertices and their terms per light
+//! Phong's batches, Gouraud's batches of 16 vertices and their terms per light
 //! ([`crate::shade::blinn_phong`]), and the sRGB encoding of a run of pixels
 //! ([`crate::color::encode_slice`], whose table read is a gather in AVX2), and the
 //! visibility pass's walk in 4×2 blocks ([`crate::raster::block`]), one call per triangle,
