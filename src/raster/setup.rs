@@ -266,17 +266,8 @@ pub fn clip_and_setup<S: Shader>(
 ) {
     debug_assert_eq!(out.nvary, S::VARYINGS);
     let codes = pre.codes;
-    let mut push = |piece: [&ClipVertex; 3], snapped: [&Snapped; 3], stats: &mut Stats| {
-        if let Some((t, order)) = setup(snapped, cfg) {
-            out.tris.push(t);
-            for i in order {
-                out.vary.extend_from_slice(&piece[i].vary[..S::VARYINGS]);
-            }
-            stats.triangles_drawn += 1;
-        }
-    };
     match clip::classify(codes) {
-        Clipped::Inside => push(v, pre.snapped, stats),
+        Clipped::Inside => push::<S>(&v, &pre.snapped, cfg, out, stats),
         Clipped::Outside => {}
         Clipped::Cut => {
             stats.triangles_clipped += 1;
@@ -284,9 +275,30 @@ pub fn clip_and_setup<S: Shader>(
             for i in 1..poly.len.saturating_sub(1) {
                 let piece = [&poly.verts[0], &poly.verts[i], &poly.verts[i + 1]];
                 let snapped = piece.map(|v| snap(v, cfg));
-                push(piece, [&snapped[0], &snapped[1], &snapped[2]], stats);
+                push::<S>(&piece, &[&snapped[0], &snapped[1], &snapped[2]], cfg, out, stats);
             }
         }
+    }
+}
+
+/// Sets up one piece of a triangle and appends it, with its varyings, to `out`. A function
+/// inlined into both of its calls, not a closure: LLVM kept the closure out of line and copied
+/// its arrays of vertex pointers into its frame, 8 bytes at a time, where the first 16-byte
+/// load of them waited on those stores (store forwarding again).
+#[inline(always)]
+fn push<S: Shader>(
+    piece: &[&ClipVertex; 3],
+    snapped: &[&Snapped; 3],
+    cfg: &RasterConfig,
+    out: &mut Batch,
+    stats: &mut Stats,
+) {
+    if let Some((t, order)) = setup(*snapped, cfg) {
+        out.tris.push(t);
+        for i in order {
+            out.vary.extend_from_slice(&piece[i].vary[..S::VARYINGS]);
+        }
+        stats.triangles_drawn += 1;
     }
 }
 
