@@ -112,7 +112,7 @@ pub fn resolve_pixel<S: Shader>(shader: &S, c: Vec3) -> [u8; 3] {
 /// Pixels per run of [`resolve_row_srgb`].
 const RUN: usize = 16;
 
-/// The clear colour's bytes ([`resolve_pixel`]), alone and as a run of [`RUN`] pixels: made
+/// The clear colour's bytes ([`resolve_pixel`]), alone and as a run of 16 pixels: made
 /// once per frame. Made per row, the run's 48 one-byte stores stalled the wide loads that
 /// copied it into the row (store forwarding).
 pub struct Clear {

@@ -203,7 +203,7 @@ impl Shader for Gouraud {
     }
 
     /// Both sides of a batch's vertices in one call of a lane a vertex, which lights each
-    /// lane on the side a light reaches ([`light`]): each side equal to [`shade`] of that side.
+    /// lane on the side a light reaches (`light`): each side equal to [`shade`] of that side.
     fn vertices(&self, v: &[Vertex; BATCH], out: &mut [ClipVertex; BATCH]) {
         #[cfg(target_arch = "x86_64")]
         if self.u.isa.avx2() {
