@@ -167,13 +167,13 @@ fn resolve_row_srgb<S: Shader>(shader: &S, src: &mut [Vec3], unwritten: Option<(
 /// The row's colours are scratch afterwards: sRGB shaders resolve them in place.
 ///
 /// With `unwritten = Some((depth, clear))` a pixel whose depth is still [`DEPTH_CLEAR`] is the
-/// clear colour ([`Clear`]) whatever its colour entry holds: with a LESS test every written pixel has a
-/// finite depth (z/w ≤ 1 after clipping), so the colour buffer need not be cleared. Such
-/// pixels get the clear colour's bytes, encoded once per frame. sRGB shaders encode the others
-/// in runs (`resolve_row_srgb`); display-referred ones (the debug views) one by one, and
-/// without a depth test (blending, the overdraw view), where neighbouring pixels are often
-/// equal, through a cache of the last encoded value keyed on the exact bits. On the lit
-/// surface that cache measured slower than encoding every pixel.
+/// clear colour ([`Clear`]) whatever its colour entry holds: with a LESS test every written
+/// pixel has a finite depth (z/w ≤ 1 after clipping), so the colour buffer need not be
+/// cleared. Such pixels get the clear colour's bytes, encoded once per frame. sRGB shaders
+/// encode the others in runs (`resolve_row_srgb`); display-referred ones (the debug views) one
+/// by one, and without a depth test (blending, the overdraw view), where neighbouring pixels
+/// are often equal, through a cache of the last encoded value keyed on the exact bits. On the
+/// lit surface that cache measured slower than encoding every pixel.
 #[inline]
 pub fn resolve_row<S: Shader>(shader: &S, src: &mut [Vec3], unwritten: Option<(&[f32], &Clear)>, dst: &mut [u8]) {
     if S::ENCODING == Encoding::Srgb {
