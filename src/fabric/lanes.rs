@@ -255,37 +255,32 @@ impl Model {
         let sh = &self.shape;
         let c_y: [f32; N] = each(|i| sh.c_y * curvature[i]);
         let c_f: [f32; N] = each(|i| sh.c_f * twist[i]);
-        let twist_at = |i: usize, t: f32| {
-            let x = sh.n_s * t;
-            c_f[i] * (2.0 * (x - floor([x])[0]) - 1.0)
-        };
-        let d0: [f32; N] = each(|i| {
-            if warp[i] {
-                c_y[i] * sigma_u[i]
-            } else {
-                let across = if sh.paper_literal { sigma_u[i] } else { sigma_v[i] };
-                twist_at(i, big_u[i] - sh.s_f * across)
-            }
-        });
-        let d1: [f32; N] = each(|i| {
-            if warp[i] {
-                let across = if sh.paper_literal { sigma_v[i] } else { sigma_u[i] };
-                twist_at(i, big_v[i] - sh.s_f * across)
-            } else {
-                c_y[i] * sigma_v[i]
-            }
-        });
+        // A lane's twist runs along its own yarn: the warp's in d1, the weft's in d0. With the
+        // position selected first, a lane takes one twist (a floor), not both yarns'.
+        let (pl, s_f) = (sh.paper_literal, sh.s_f);
+        let along_u: [f32; N] = each(|i| big_u[i] - s_f * if pl { sigma_u[i] } else { sigma_v[i] });
+        let along_v: [f32; N] = each(|i| big_v[i] - s_f * if pl { sigma_v[i] } else { sigma_u[i] });
+        let x: [f32; N] = each(|i| sh.n_s * if warp[i] { along_v[i] } else { along_u[i] });
+        let fx = floor(x);
+        let twisted: [f32; N] = each(|i| c_f[i] * (2.0 * (x[i] - fx[i]) - 1.0));
+        let d0: [f32; N] = each(|i| if warp[i] { c_y[i] * sigma_u[i] } else { twisted[i] });
+        let d1: [f32; N] = each(|i| if warp[i] { twisted[i] } else { c_y[i] * sigma_v[i] });
         let len: [f32; N] = each(|i| (d0[i] * d0[i] + d1[i] * d1[i]).sqrt());
         let long: [bool; N] = each(|i| len[i] > 0.99);
-        // Most shapes never reach the clamp (`c_y`, `c_f` below 0.7): no division then.
-        let (d0, d1) = if long.contains(&true) {
+        // Most shapes never reach the clamp (`c_y`, `c_f` below 0.7): no division then. A lane
+        // the clamp leaves alone keeps its `d`, whose length, Fig. 6's `|d|`, is then `len`
+        // itself: the same square root of the same sum, not taken twice.
+        let (d0, d1, d_len) = if long.contains(&true) {
             let k: [f32; N] = each(|i| 0.99 / len[i]);
+            let (c0, c1) = (each(|i| d0[i] * k[i]), each(|i| d1[i] * k[i]));
+            let clamped_len: [f32; N] = each(|i| (c0[i] * c0[i] + c1[i] * c1[i]).sqrt());
             (
-                select(long, each(|i| d0[i] * k[i]), d0),
-                select(long, each(|i| d1[i] * k[i]), d1),
+                select(long, c0, d0),
+                select(long, c1, d1),
+                select(long, clamped_len, len),
             )
         } else {
-            (d0, d1)
+            (d0, d1, len)
         };
 
         // The variance the fading removed, moved into the lobe (filter::widen_lobe). Close up
@@ -320,7 +315,7 @@ impl Model {
         let ao = if self.ao {
             each(|i| {
                 let lost = full_mean - faded_mean[i];
-                let occl = (1.0 - (d0[i] * d0[i] + d1[i] * d1[i]).sqrt()).max(0.0);
+                let occl = (1.0 - d_len[i]).max(0.0);
                 (occl - lost).max(0.0)
             })
         } else {
