@@ -187,16 +187,20 @@ impl<const LOOK: u8> FabricShader<LOOK> {
         let g = &self.model.grid;
         let [dudx, dvdx, dudy, dvdy] = f.duv;
         let cells = each(|i| filter::cells_per_pixel(dudx[i], dvdx[i], dudy[i], dvdy[i], g.ends, g.picks));
-        // Built where every light reads them: copied there, a frame took 0.3 M instructions more.
+        // Built where every light reads them: copied there, a frame took 0.3 M instructions
+        // more. The points stay where the call returns them, and each light borrows them on
+        // their own: moved into the `Surface`, their 1.4 KiB were copied once a batch (2.8 M
+        // instructions a frame), and read through a pointer stored in it, the lights took
+        // 6 M more.
+        let pt = self.model.points_in(self.u.isa, f.u, f.v, cells, Self::FULL_MODEL);
         let at = Surface {
-            pt: self.model.points_in(self.u.isa, f.u, f.v, cells, Self::FULL_MODEL),
             frame: [t, b, n],
             pos,
             k2,
         };
-        let mut c = V3::splat(self.u.ambient) * at.pt.color.scale(at.pt.ao);
+        let mut c = V3::splat(self.u.ambient) * pt.color.scale(pt.ao);
         for l in &self.u.lights {
-            self.light_in(l, &at, &mut c);
+            self.light_in(l, &pt, &at, &mut c);
         }
         each(|i| if mask & (1 << i) == 0 { Vec3::ZERO } else { c.lane(i) })
     }
@@ -210,44 +214,43 @@ impl<const LOOK: u8> FabricShader<LOOK> {
     /// one and rebuilt after it: some 16 M of the loop's 18.4 M instructions a frame moved
     /// lanes. Here only `c` crosses a call, by reference.
     #[inline(always)]
-    fn light_in<const L: usize>(&self, l: &LightU, at: &Surface<L>, c: &mut V3<L>) {
+    fn light_in<const L: usize>(&self, l: &LightU, pt: &Points<L>, at: &Surface<L>, c: &mut V3<L>) {
         #[cfg(target_arch = "x86_64")]
         if self.u.isa.avx2() {
             // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
-            return unsafe { self.light_avx2(l, at, c) };
+            return unsafe { self.light_avx2(l, pt, at, c) };
         }
-        self.light_call(l, at, c)
+        self.light_call(l, pt, at, c)
     }
 
     #[inline(never)]
-    fn light_call<const L: usize>(&self, l: &LightU, at: &Surface<L>, c: &mut V3<L>) {
-        self.light(l, at, c)
+    fn light_call<const L: usize>(&self, l: &LightU, pt: &Points<L>, at: &Surface<L>, c: &mut V3<L>) {
+        self.light(l, pt, at, c)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
     #[inline(never)]
-    fn light_avx2<const L: usize>(&self, l: &LightU, at: &Surface<L>, c: &mut V3<L>) {
-        self.light(l, at, c)
+    fn light_avx2<const L: usize>(&self, l: &LightU, pt: &Points<L>, at: &Surface<L>, c: &mut V3<L>) {
+        self.light(l, pt, at, c)
     }
 
     #[inline(always)]
-    fn light<const L: usize>(&self, l: &LightU, at: &Surface<L>, c: &mut V3<L>) {
+    fn light<const L: usize>(&self, l: &LightU, pt: &Points<L>, at: &Surface<L>, c: &mut V3<L>) {
         let (dir, e) = self.u.incident_lanes(l, at.pos);
         let k1 = local(dir, at.frame);
         let lit = each(|i| k1.z[i] > 0.0);
         if !any(lit) {
             return;
         }
-        let add = self.model.brdf_lanes(&at.pt, k1, at.k2, Self::FULL_MODEL) * e.scale(k1.z);
+        let add = self.model.brdf_lanes(pt, k1, at.k2, Self::FULL_MODEL) * e.scale(k1.z);
         *c = V3::select(lit, *c + add, *c);
     }
 }
 
-/// What every light of [`FabricShader::lit_lanes`] reads: the model's points, the tangent
-/// frame `[t, b, n]`, the world positions and the view direction in the frame.
+/// What every light of [`FabricShader::lit_lanes`] reads besides the model's points: the
+/// tangent frame `[t, b, n]`, the world positions and the view direction in the frame.
 struct Surface<const L: usize> {
-    pt: Points<L>,
     frame: [V3<L>; 3],
     pos: V3<L>,
     k2: V3<L>,
