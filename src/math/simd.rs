@@ -24,9 +24,11 @@
 //! this machine has, and the fabric shader's lane tests run in each.
 //!
 //! Not here, measured on this project's Zen 4: AVX-512 (slower than AVX2 there, which splits
-//! 512-bit operations in two), an AVX2 copy of the rasterizer's whole tile stage (no faster;
-//! its integer edge steps and scattered depth tests are not wider for it), and the forward
-//! tiles' walk in the visibility pass's AVX2 blocks (slower: Gouraud +0.9 ms a frame).
+//! 512-bit operations in two; on an Intel Xeon with full-width units, the shading copies
+//! compiled with it made phong 25% slower and left aniso and fabric within the noise), an
+//! AVX2 copy of the rasterizer's whole tile stage (no faster; its integer edge steps and
+//! scattered depth tests are not wider for it), and the forward tiles' walk in the visibility
+//! pass's AVX2 blocks (slower: Gouraud +0.9 ms a frame).
 
 /// The target features of every AVX2 copy: x86-64-v3 without FMA. `#[target_feature]` takes
 /// only a literal, so each copy spells this out; a test holds them to it.
