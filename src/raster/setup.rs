@@ -275,7 +275,7 @@ pub fn clip_and_setup<S: Shader>(
             for i in 1..poly.len.saturating_sub(1) {
                 let piece = [&poly.verts[0], &poly.verts[i], &poly.verts[i + 1]];
                 let snapped = piece.map(|v| snap(v, cfg));
-                push::<S>(&piece, &[&snapped[0], &snapped[1], &snapped[2]], cfg, out, stats);
+                push::<S>(&piece, &snapped.each_ref(), cfg, out, stats);
             }
         }
     }
