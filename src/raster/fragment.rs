@@ -334,8 +334,8 @@ pub fn partner_edges(tri: &Triangle, e: [i64; 3], x: i32, y: i32) -> [[i64; 3]; 
 #[inline(always)]
 pub fn interpolate<S: Shader>(tri: &Triangle, vary: &[f32], bary: &Bary) -> Quad {
     let mut quad = Quad::zero();
-    if S::VARYINGS > 0 {
-        imp::interpolate(tri, &vary[..3 * S::VARYINGS], S::VARYINGS, bary, &mut quad);
+    if S::INTERPOLATED > 0 {
+        imp::interpolate(tri, &vary[..3 * S::INTERPOLATED], S::INTERPOLATED, bary, &mut quad);
     }
     quad
 }
@@ -350,8 +350,8 @@ pub fn interpolate_lane<S: Shader>(
     slots: core::ops::Range<usize>,
     out: &mut [f32; MAX_VARYINGS],
 ) {
-    if S::VARYINGS > 0 {
-        let n = S::VARYINGS;
+    if S::INTERPOLATED > 0 {
+        let n = S::INTERPOLATED;
         let v = [&vary[..n], &vary[n..2 * n], &vary[2 * n..3 * n]];
         let p = [bary[0] * tri.inv_w[0], bary[1] * tri.inv_w[1], bary[2] * tri.inv_w[2]];
         let r = 1.0 / (p[0] + p[1] + p[2]);

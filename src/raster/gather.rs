@@ -84,7 +84,7 @@ impl<'a, const N: usize> Sources<'a, N> {
 #[inline(always)]
 pub fn fill<S: Shader, const N: usize>(isa: Isa, src: &Sources<'_, N>, n: usize, p: &mut Pixels<N>) {
     assert!((1..=N).contains(&n), "a batch of 1..={N} pixels");
-    assert!(src.len >= 3 * S::VARYINGS, "a triangle's varyings are cut short");
+    assert!(src.len >= 3 * S::INTERPOLATED, "a triangle's varyings are cut short");
     #[cfg(target_arch = "x86_64")]
     if isa.avx2() && N % 8 == 0 {
         // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
@@ -116,7 +116,7 @@ pub fn rows<S: Shader, const N: usize>(src: &Sources<'_, N>, n: usize, p: &mut P
         let (x, y) = (p.x[i], p.y[i]);
         let e = fragment::pixel_edges(tri, x, y);
         let (bary, depth) = fragment::edges_depth(tri, e);
-        fragment::interpolate_lane::<S>(tri, vary, &bary, 0..S::VARYINGS, &mut rows[i]);
+        fragment::interpolate_lane::<S>(tri, vary, &bary, 0..S::INTERPOLATED, &mut rows[i]);
         if !S::DERIVATIVES.is_empty() {
             // `ddx` reads the row partner, `ddy` the column partner; the diagonal neither.
             let [row, column] = fragment::partner_edges(tri, e, x, y);
@@ -131,7 +131,7 @@ pub fn rows<S: Shader, const N: usize>(src: &Sources<'_, N>, n: usize, p: &mut P
         }
         (p.depth[i], p.front[i]) = (depth, tri.front);
     }
-    for k in 0..S::VARYINGS {
+    for k in 0..S::INTERPOLATED {
         p.vary[k] = core::array::from_fn(|i| rows[i][k]);
     }
 }
@@ -156,7 +156,7 @@ mod avx2 {
 
     /// [`super::fill`] in AVX2, eight pixels at a time.
     ///
-    /// SAFETY: `src.len` must be at least `3 · S::VARYINGS` (`super::fill` asserts it).
+    /// SAFETY: `src.len` must be at least `3 · S::INTERPOLATED` (`super::fill` asserts it).
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
     pub unsafe fn fill<S: Shader, const N: usize>(src: &Sources<'_, N>, n: usize, p: &mut Pixels<N>) {
         const { assert!(N % 8 == 0) };
@@ -321,11 +321,11 @@ mod avx2 {
         unsafe { _mm256_storeu_ps(to.as_mut_ptr().add(g), v) }
     }
 
-    /// Varyings `4·Q ..` (four, or those left below `S::VARYINGS`) at each lane's pixel
+    /// Varyings `4·Q ..` (four, or those left below `S::INTERPOLATED`) at each lane's pixel
     /// (`at[0]`), and the derivative ones at its row and column partners (`at[1]`, `at[2]`),
     /// stored into lanes `g..g + 8`: `((p₀·v₀ + p₁·v₁) + p₂·v₂)·r`.
     ///
-    /// SAFETY: each `vertices[l]` must point at its triangle's `3 · S::VARYINGS` varyings.
+    /// SAFETY: each `vertices[l]` must point at its triangle's `3 · S::INTERPOLATED` varyings.
     #[inline(always)]
     unsafe fn quartet<S: Shader, const Q: usize, const N: usize>(
         vertices: &[*const f32; 8],
@@ -334,15 +334,15 @@ mod avx2 {
         p: &mut Pixels<N>,
     ) {
         let c = 4 * Q;
-        if c >= S::VARYINGS {
+        if c >= S::INTERPOLATED {
             return;
         }
-        let live = (S::VARYINGS - c).min(4);
+        let live = (S::INTERPOLATED - c).min(4);
         let zero = unsafe { _mm256_setzero_ps() };
         let (mut own, mut row, mut column) = ([zero; 4], [zero; 4], [zero; 4]);
         for j in 0..3 {
             // SAFETY: varyings `c..c + live` of vertex `j`, inside the triangle's.
-            let v = unsafe { columns(&offset(vertices, j * S::VARYINGS + c), live) };
+            let v = unsafe { columns(&offset(vertices, j * S::INTERPOLATED + c), live) };
             for i in 0..live {
                 own[i] = term(own[i], at[0].p[j], v[i], j == 0);
                 if S::DERIVATIVES.contains(&(c + i)) {
@@ -365,7 +365,7 @@ mod avx2 {
 
     /// Pixels `g..g + 8` of the batch (the last valid one again where they pass `n`).
     ///
-    /// SAFETY: `src.len` must be at least `3 · S::VARYINGS`.
+    /// SAFETY: `src.len` must be at least `3 · S::INTERPOLATED`.
     #[inline(always)]
     unsafe fn eight<S: Shader, const N: usize>(src: &Sources<'_, N>, n: usize, g: usize, p: &mut Pixels<N>) {
         let tris = group(&src.tri, n, g);

@@ -77,6 +77,22 @@ pub trait Shader: Sync {
     /// How many of the [`MAX_VARYINGS`] slots the vertex stage fills and the rasterizer
     /// interpolates (perspective-correct).
     const VARYINGS: usize;
+    /// Whether the varyings come as two sets, the first half for the triangle's front and the
+    /// second for its back, of which setup keeps only the side the triangle shows, moved into
+    /// the first half: OpenGL's two-sided colour (`GL_VERTEX_PROGRAM_TWO_SIDE`, `gl_FrontColor`
+    /// and `gl_BackColor`), for a vertex stage that lights both sides of a vertex because it
+    /// cannot know which one its triangles will show. The tiles then interpolate half as many
+    /// ([`Shader::INTERPOLATED`]), each the same number as before: every varying is
+    /// interpolated on its own.
+    const TWO_SIDED: bool = false;
+    /// How many varyings a set-up triangle carries and the tiles interpolate: all of
+    /// [`Shader::VARYINGS`], or the shown side's half of them ([`Shader::TWO_SIDED`]).
+    /// Follows from those two; not for a shader to set.
+    const INTERPOLATED: usize = if Self::TWO_SIDED {
+        Self::VARYINGS / 2
+    } else {
+        Self::VARYINGS
+    };
     /// The varyings whose screen-space derivatives the fragment function takes
     /// ([`Fragment::ddx`], [`Fragment::ddy`]). A quad's covered lanes get every varying; its
     /// helper lanes (uncovered, or failing the depth test) are only there for derivatives, so

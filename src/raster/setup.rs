@@ -133,7 +133,7 @@ pub fn run<S: Shader>(clip: &[ClipVertex], triangles: &[[u32; 3]], cfg: &RasterC
     let (mut batches, mut verts) = (Vec::new(), Vertices::default());
     let stats = run_binned::<S>(clip, triangles, cfg, &mut batches, &mut verts, false);
     let mut all = Batch {
-        nvary: S::VARYINGS,
+        nvary: S::INTERPOLATED,
         ..Batch::default()
     };
     all.tris.reserve_exact(batches.iter().map(|b| b.tris.len()).sum());
@@ -153,10 +153,11 @@ const CHUNK: usize = 2048;
 pub struct Batch {
     pub tris: Vec<Triangle>,
     /// The varyings of `tris[i]`'s three vertices, `nvary` floats each, in the vertex order
-    /// of its edges: [`Batch::vary_of`]. Kept apart from the triangles, so that coverage and
+    /// of its edges: [`Batch::vary_of`]. A two-sided shader's are those of the side the
+    /// triangle shows ([`Shader::TWO_SIDED`]). Kept apart from the triangles, so that coverage and
     /// depth, which need none of them, do not stream them through the cache.
     pub vary: Vec<f32>,
-    /// The shader's [`Shader::VARYINGS`].
+    /// The shader's [`Shader::INTERPOLATED`].
     pub nvary: usize,
     pub bins: Bins,
 }
@@ -215,7 +216,7 @@ pub fn run_binned<S: Shader>(
         .map(|(chunk, out)| {
             out.tris.clear();
             out.vary.clear();
-            out.nvary = S::VARYINGS;
+            out.nvary = S::INTERPOLATED;
             let mut stats = Stats::default();
             for t in chunk {
                 let t = t.map(|i| i as usize);
@@ -264,7 +265,7 @@ pub fn clip_and_setup<S: Shader>(
     out: &mut Batch,
     stats: &mut Stats,
 ) {
-    debug_assert_eq!(out.nvary, S::VARYINGS);
+    debug_assert_eq!(out.nvary, S::INTERPOLATED);
     let codes = pre.codes;
     match clip::classify(codes) {
         Clipped::Inside => push::<S>(&v, &pre.snapped, cfg, out, stats),
@@ -281,7 +282,8 @@ pub fn clip_and_setup<S: Shader>(
     }
 }
 
-/// Sets up one piece of a triangle and appends it, with its varyings, to `out`. A function
+/// Sets up one piece of a triangle and appends it, with its varyings (for a two-sided shader,
+/// the shown side's: [`Shader::TWO_SIDED`]), to `out`. A function
 /// inlined into both of its calls, not a closure: LLVM kept the closure out of line and copied
 /// its arrays of vertex pointers into its frame, 8 bytes at a time, where the first 16-byte
 /// load of them waited on those stores (store forwarding again).
@@ -294,9 +296,11 @@ fn push<S: Shader>(
     stats: &mut Stats,
 ) {
     if let Some((t, order)) = setup(*snapped, cfg) {
+        let first = if S::TWO_SIDED && !t.front { S::INTERPOLATED } else { 0 };
         out.tris.push(t);
         for i in order {
-            out.vary.extend_from_slice(&piece[i].vary[..S::VARYINGS]);
+            out.vary
+                .extend_from_slice(&piece[i].vary[first..first + S::INTERPOLATED]);
         }
         stats.triangles_drawn += 1;
     }
@@ -446,6 +450,62 @@ mod tests {
                 assert_eq!(round_to_i64(y), y.round() as i64, "{y:e}");
             }
         }
+    }
+
+    /// A two-sided shader of one varying a side: the front's value in slot 0, the back's in 1.
+    struct TwoSided;
+
+    impl Shader for TwoSided {
+        type Vertex = ();
+        const VARYINGS: usize = 2;
+        const TWO_SIDED: bool = true;
+        fn vertex(&self, _: &()) -> ClipVertex {
+            ClipVertex::new(glam::Vec4::ONE)
+        }
+        fn fragment(&self, _: &super::super::Fragment<'_>) -> glam::Vec3 {
+            glam::Vec3::ZERO
+        }
+        fn clear_color(&self) -> glam::Vec3 {
+            glam::Vec3::ZERO
+        }
+    }
+
+    /// Setup keeps a two-sided shader's front set for a triangle that faces the viewer and its
+    /// back set for one that does not, in vertex order, with the triangle's whole clipped
+    /// polygon doing the same (one triangle is cut by the near plane).
+    #[test]
+    fn two_sided_setup_keeps_the_shown_side() {
+        let cfg = RasterConfig {
+            width: 64,
+            height: 64,
+            tile: 16,
+            cull: Cull::None,
+        };
+        let vertex = |x: f32, y: f32, z: f32, k: f32| ClipVertex {
+            pos: glam::Vec4::new(x, y, z, 1.0),
+            vary: core::array::from_fn(|i| [k, -k][i.min(1)]),
+        };
+        let clip = [
+            vertex(-0.5, -0.5, 0.5, 1.0),
+            vertex(0.5, -0.5, 0.5, 2.0),
+            vertex(0.0, 0.5, 0.5, 3.0),
+            vertex(0.5, 0.5, -0.5, 4.0),
+        ];
+        // Counter-clockwise in NDC (front), the same reversed (back), and a front one that
+        // crosses the near plane.
+        let triangles = [[0, 1, 2], [0, 2, 1], [0, 1, 3]];
+        let (batch, _) = run::<TwoSided>(&clip, &triangles, &cfg);
+        assert_eq!(batch.nvary, 1);
+        assert!(batch.tris.len() >= 3, "the cut triangle leaves a piece");
+        for (i, tri) in batch.tris.iter().enumerate() {
+            let sign = if tri.front { 1.0 } else { -1.0 };
+            assert_eq!(tri.front, i != 1, "triangle {i}'s facing");
+            for &v in batch.vary_of(i) {
+                assert!(v * sign > 0.0, "triangle {i} carries {v}, not its shown side's");
+            }
+        }
+        // The back triangle's vertices in setup's positive order: as submitted, 0, 2, 1.
+        assert_eq!(batch.vary_of(1), [-1.0, -3.0, -2.0]);
     }
 
     #[test]

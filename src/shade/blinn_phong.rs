@@ -182,7 +182,9 @@ fn on_lit_side<const N: usize, const SIDES: usize>(front: [bool; N], x: [f32; N]
 }
 
 /// Table 1, "Gouraud shading". Varyings: front colour (0..3), back colour (3..6): the vertex
-/// does not know which side of its triangles will be seen, so it lights both.
+/// does not know which side of its triangles will be seen, so it lights both, and setup keeps
+/// the colour of the side each triangle shows ([`Shader::TWO_SIDED`]), which the tiles
+/// interpolate alone.
 pub struct Gouraud {
     pub u: Uniforms,
     pub m: BlinnPhong,
@@ -191,6 +193,7 @@ pub struct Gouraud {
 impl Shader for Gouraud {
     type Vertex = Vertex;
     const VARYINGS: usize = 6;
+    const TWO_SIDED: bool = true;
 
     fn vertex(&self, v: &Vertex) -> crate::raster::ClipVertex {
         let mut out = self.u.clip(v);
@@ -213,12 +216,13 @@ impl Shader for Gouraud {
         self.vertices_in::<false>(v, out)
     }
 
+    /// The shown side's colour, which setup put first.
     #[inline]
     fn fragment(&self, f: &Fragment<'_>) -> Vec3 {
-        if f.front { f.vec3(0) } else { f.vec3(3) }
+        f.vec3(0)
     }
 
-    /// Every lane, masked or not (the rasterizer ignores the others): picking a colour costs
+    /// Every lane, masked or not (the rasterizer ignores the others): reading a colour costs
     /// less than the default's branch on each lane's bit of the mask.
     #[inline]
     fn fragments<const N: usize>(&self, f: &[Fragment<'_>; N], _mask: u32) -> [Vec3; N] {
