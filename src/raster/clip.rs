@@ -44,13 +44,22 @@ impl ClipVolume {
 
     /// Bit `k` set: the point is outside plane `k` (six planes: the code fits a byte).
     #[inline]
-    #[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(d >= 0)` is meant: NaN is outside
     pub fn outcode(&self, p: Vec4) -> u8 {
-        let mut code = 0;
+        self.outcodes([p.x], [p.y], [p.z], [p.w])[0]
+    }
+
+    /// [`ClipVolume::outcode`] of `N` points in lanes (`x[i]`, `y[i]`, `z[i]`, `w[i]`), with
+    /// no branch per plane: what setup runs over a frame's vertices, eight at a time.
+    #[inline(always)]
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(d >= 0)` is meant: NaN is outside
+    pub fn outcodes<const N: usize>(&self, x: [f32; N], y: [f32; N], z: [f32; N], w: [f32; N]) -> [u8; N] {
+        let mut code = [0; N];
         for (k, pl) in self.planes.iter().enumerate() {
-            // `!(d >= 0)` also classifies NaN as outside, so it can never reach setup.
-            if !(pl.dot(p) >= 0.0) {
-                code |= 1 << k;
+            for i in 0..N {
+                // `Vec4::dot`, in its order. `!(d >= 0)` also classifies NaN as outside, so
+                // it can never reach setup.
+                let d = (pl.x * x[i]) + (pl.y * y[i]) + (pl.z * z[i]) + (pl.w * w[i]);
+                code[i] |= u8::from(!(d >= 0.0)) << k;
             }
         }
         code

@@ -23,6 +23,7 @@ use super::bin::{self as bins, Bins};
 use super::clip::{self, ClipVolume, Clipped};
 use super::vertex::ClipVertex;
 use super::{Cull, RasterConfig, Shader, Stats};
+use crate::math::lanes::{all, each, trunc_small};
 use rayon::prelude::*;
 
 /// Half-extent of the guard band in pixels (see the module docs for why it bounds overflow).
@@ -203,7 +204,22 @@ pub fn run_binned<S: Shader>(
         .zip(verts.snapped.par_chunks_mut(4096))
         .zip(clip.par_chunks(4096))
         .for_each(|((codes, snapped), clip)| {
-            for ((c, s), v) in codes.iter_mut().zip(snapped).zip(clip) {
+            let (mut c8, mut s8, mut v8) = (
+                codes.chunks_exact_mut(LANES),
+                snapped.chunks_exact_mut(LANES),
+                clip.chunks_exact(LANES),
+            );
+            for ((c, s), v) in (&mut c8).zip(&mut s8).zip(&mut v8) {
+                // Chunks of exactly `LANES`: the conversions cannot fail.
+                let (c, s, v) = (c.try_into().unwrap(), s.try_into().unwrap(), v.try_into().unwrap());
+                outcode_and_snap(&vol, cfg, v, c, s);
+            }
+            let rest = c8
+                .into_remainder()
+                .iter_mut()
+                .zip(s8.into_remainder())
+                .zip(v8.remainder());
+            for ((c, s), v) in rest {
                 *c = vol.outcode(v.pos);
                 *s = snap(v, cfg);
             }
@@ -330,14 +346,81 @@ pub struct Snapped {
 /// Snaps a clip-space vertex.
 #[inline]
 fn snap(v: &ClipVertex, cfg: &RasterConfig) -> Snapped {
-    let (half_w, half_h) = (cfg.width as f32 * 0.5, cfg.height as f32 * 0.5);
-    let inv_w = 1.0 / v.pos.w;
-    let sx = v.pos.x * inv_w * half_w + half_w;
-    let sy = half_h - v.pos.y * inv_w * half_h;
+    let p = v.pos;
+    let [x, y, z, inv_w] = to_screen([p.x], [p.y], [p.z], [p.w], cfg).map(|s| s[0]);
     Snapped {
-        p: [round_to_i64(sx * SUB), round_to_i64(sy * SUB)],
-        z: v.pos.z * inv_w,
+        p: [round_to_i64(x), round_to_i64(y)],
+        z,
         inv_w,
+    }
+}
+
+/// Clip-space points on the screen, in lanes, before rounding: `x` and `y` in 1/256 px,
+/// `z/w`, `1/w`.
+#[inline(always)]
+fn to_screen<const N: usize>(x: [f32; N], y: [f32; N], z: [f32; N], w: [f32; N], cfg: &RasterConfig) -> [[f32; N]; 4] {
+    let (half_w, half_h) = (cfg.width as f32 * 0.5, cfg.height as f32 * 0.5);
+    let inv_w: [f32; N] = each(|i| 1.0 / w[i]);
+    let sx: [f32; N] = each(|i| x[i] * inv_w[i] * half_w + half_w);
+    let sy: [f32; N] = each(|i| half_h - y[i] * inv_w[i] * half_h);
+    [
+        each(|i| sx[i] * SUB),
+        each(|i| sy[i] * SUB),
+        each(|i| z[i] * inv_w[i]),
+        inv_w,
+    ]
+}
+
+/// Vertices per [`outcode_and_snap`] call.
+const LANES: usize = 8;
+
+/// [`ClipVolume::outcode`] and [`snap`] of [`LANES`] vertices in lanes
+/// ([`ClipVolume::outcodes`], [`to_screen`]: the same operations in the same order, so the
+/// same codes and snaps), with no branch per plane or per rounding, which one vertex at a
+/// time took (~140 instructions a vertex of the bench scene).
+///
+/// The rounding is [`round_to_i64`]'s through `i32`: where `|x| < 2^31`, `t = x as i32` is
+/// `x` truncated, and `x − t` is exact (Sterbenz below 2^23; above it `x` is an integer and
+/// the difference 0), so `t` plus the same two fraction tests is the same integer. A vertex in
+/// the clip volume is inside the guard band (below 2^28 in 1/256 px); where a lane is not (a
+/// vertex outside, never used, or NaN), the eight take [`snap`] one by one.
+#[inline(always)]
+fn outcode_and_snap(
+    vol: &ClipVolume,
+    cfg: &RasterConfig,
+    v: &[ClipVertex; LANES],
+    codes: &mut [u8; LANES],
+    out: &mut [Snapped; LANES],
+) {
+    let (x, y, z, w) = (
+        each(|i| v[i].pos.x),
+        each(|i| v[i].pos.y),
+        each(|i| v[i].pos.z),
+        each(|i| v[i].pos.w),
+    );
+    *codes = vol.outcodes(x, y, z, w);
+    let [sx, sy, sz, inv_w] = to_screen(x, y, z, w, cfg);
+    let small: [bool; LANES] = each(|i| (sx[i].abs() < 2_147_483_648.0) & (sy[i].abs() < 2_147_483_648.0));
+    if !all(small) {
+        for i in 0..LANES {
+            out[i] = snap(&v[i], cfg);
+        }
+        return;
+    }
+    let round = |x: [f32; LANES]| -> [i32; LANES] {
+        each(|i| {
+            let t = trunc_small(x[i]);
+            let frac = x[i] - t as f32;
+            t + (frac >= 0.5) as i32 - (frac <= -0.5) as i32
+        })
+    };
+    let (px, py) = (round(sx), round(sy));
+    for i in 0..LANES {
+        out[i] = Snapped {
+            p: [i64::from(px[i]), i64::from(py[i])],
+            z: sz[i],
+            inv_w: inv_w[i],
+        };
     }
 }
 
@@ -448,6 +531,45 @@ mod tests {
             let h = (s % 100_000) as f32 - 50_000.5;
             for y in [h, f32::from_bits(h.to_bits() + 1), f32::from_bits(h.to_bits() - 1)] {
                 assert_eq!(round_to_i64(y), y.round() as i64, "{y:e}");
+            }
+        }
+    }
+
+    /// The vertex pass in lanes gives every vertex the outcode and snap it gets alone: random
+    /// clip-space points (of every magnitude, NaN and infinities among them), and points that
+    /// land exactly on a half of 1/256 px, where the rounding turns, in groups that mix both.
+    #[test]
+    fn lanes_snap_as_one_vertex_does() {
+        let cfg = RasterConfig {
+            width: 512,
+            height: 256,
+            tile: 16,
+            cull: Cull::None,
+        };
+        let vol = clip_volume(&cfg);
+        let mut rng = crate::math::xorshift::XorShift32(0x9e37_79b9);
+        let mut random = |kind: u32| match kind % 4 {
+            0 => f32::from_bits(rng.bits()),
+            1 => (rng.bits() % 20_000) as f32 / 1000.0 - 10.0,
+            // x = (j + ½) / 65536 in NDC: 65536·(x + 1) is a half of 1/256 px at 512 px.
+            2 => ((rng.bits() % 131_072) as f32 - 65_536.0 + 0.5) / 65_536.0,
+            _ => [0.0, -0.0, 1.0, -1.0, f32::NAN, f32::INFINITY, 1e30, 1e-30][rng.bits() as usize % 8],
+        };
+        for group in 0..20_000u32 {
+            let v: [ClipVertex; LANES] = core::array::from_fn(|i| {
+                let kind = if group % 3 == 0 { group } else { group + i as u32 };
+                let w = if kind % 4 == 2 { 1.0 } else { random(kind) };
+                ClipVertex::new(glam::Vec4::new(random(kind), random(kind), random(kind + 1), w))
+            });
+            let (mut codes, mut snapped) = ([0; LANES], [Snapped::default(); LANES]);
+            outcode_and_snap(&vol, &cfg, &v, &mut codes, &mut snapped);
+            for i in 0..LANES {
+                let (got, want) = (snapped[i], snap(&v[i], &cfg));
+                let p = v[i].pos;
+                assert_eq!(codes[i], vol.outcode(p), "outcode of {p}");
+                assert_eq!(got.p, want.p, "snap of {p}");
+                assert_eq!(got.z.to_bits(), want.z.to_bits(), "z/w of {p}");
+                assert_eq!(got.inv_w.to_bits(), want.inv_w.to_bits(), "1/w of {p}");
             }
         }
     }
