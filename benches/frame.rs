@@ -299,9 +299,31 @@ fn front_end(c: &mut Criterion) {
     c.bench_function("stage/vertex", |b| {
         b.iter(|| black_box(raster::vertex::run(&shader, &mesh.vertices).len()))
     });
-    c.bench_function("stage/clip_setup", |b| {
-        b.iter(|| black_box(raster::setup::run::<Phong>(&clip, &mesh.triangles, &cfg).0.tris.len()))
-    });
+    // As a frame runs it: into the batches and snaps kept from the last frame, unbinned.
+    // `setup::run`, the oracle's, allocates and concatenates its batch on every call.
+    fn clip_setup<S: Shader<Vertex = woven::mesh::Vertex>>(
+        c: &mut Criterion,
+        name: &str,
+        shader: &S,
+        mesh: &Mesh,
+        cfg: &RasterConfig,
+    ) {
+        let clip = raster::vertex::run(shader, &mesh.vertices);
+        let (mut batches, mut verts) = (Vec::new(), raster::setup::Vertices::default());
+        c.bench_function(&format!("stage/clip_setup/{name}"), |b| {
+            b.iter(|| {
+                let stats =
+                    raster::setup::run_binned::<S>(&clip, &mesh.triangles, cfg, &mut batches, &mut verts, false);
+                black_box(stats.triangles_drawn)
+            })
+        });
+    }
+    clip_setup(c, "phong", &shader, &mesh, &cfg);
+    let gouraud = Gouraud {
+        u: Uniforms::new(&s),
+        m: (&s.material).into(),
+    };
+    clip_setup(c, "gouraud", &gouraud, &mesh, &cfg);
     c.bench_function("stage/bin", |b| {
         b.iter(|| black_box(raster::bin::bin(&batch.tris, &cfg).lists.len()))
     });

@@ -56,8 +56,8 @@ impl ClipVolume {
         let mut code = [0; N];
         for (k, pl) in self.planes.iter().enumerate() {
             for i in 0..N {
-                // `Vec4::dot`, in its order. `!(d >= 0)` also classifies NaN as outside, so
-                // it can never reach setup.
+                // `Vec4::dot` as glam's scalar math computes it, in its order. `!(d >= 0)`
+                // also classifies NaN as outside, so it can never reach setup.
                 let d = (pl.x * x[i]) + (pl.y * y[i]) + (pl.z * z[i]) + (pl.w * w[i]);
                 code[i] |= u8::from(!(d >= 0.0)) << k;
             }

@@ -194,6 +194,13 @@ pub fn run_binned<S: Shader>(
     verts: &mut Vertices,
     bin: bool,
 ) -> Stats {
+    const {
+        assert!(
+            !S::TWO_SIDED || S::VARYINGS % 2 == 0,
+            "two-sided varyings come in two halves"
+        );
+        assert!(S::INTERPOLATED == if S::TWO_SIDED { S::VARYINGS / 2 } else { S::VARYINGS });
+    };
     let vol = clip_volume(cfg);
     // Every element is written below: the kept buffers are only resized, not cleared.
     verts.codes.resize(clip.len(), 0);
