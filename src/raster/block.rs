@@ -147,15 +147,17 @@ mod avx2 {
 
     /// The LESS test of a block's covered lanes (`mask`) whose top-left pixel is at buffer
     /// index `i`, storing the depth and `id` of the lanes that pass.
+    ///
+    /// SAFETY: `depth` and `ids` must each hold four values from `i` and from `i + stride`
+    /// (the walk checks its whole rectangle once, [`visible`]: a bounds check per block was a
+    /// fifth of a covered block's instructions).
     #[inline(always)]
-    fn test(depth: &mut [f32], ids: &mut [u32], i: usize, stride: usize, z: __m256, mask: u32, id: __m256i) {
-        let (top, bottom) = depth[i..i + stride + 4].split_at_mut(stride);
-        let (top, bottom) = (&mut top[..4], &mut bottom[..4]);
-        let (top_id, bottom_id) = ids[i..i + stride + 4].split_at_mut(stride);
-        let (top_id, bottom_id) = (&mut top_id[..4], &mut bottom_id[..4]);
-        // SAFETY: each of the eight slices is four 4-byte values, bounds-checked just above.
+    unsafe fn test(depth: *mut f32, ids: *mut u32, i: usize, stride: usize, z: __m256, mask: u32, id: __m256i) {
+        // SAFETY: the four values at `i` and at `i + stride`, in bounds by the caller's promise.
         unsafe {
-            let old = _mm256_set_m128(_mm_loadu_ps(bottom.as_ptr()), _mm_loadu_ps(top.as_ptr()));
+            let (top, bottom) = (depth.add(i), depth.add(i + stride));
+            let (top_id, bottom_id) = (ids.add(i).cast::<__m128i>(), ids.add(i + stride).cast::<__m128i>());
+            let old = _mm256_set_m128(_mm_loadu_ps(bottom), _mm_loadu_ps(top));
             let bit = _mm256_set_epi32(128, 64, 32, 16, 8, 4, 2, 1);
             // `_CMP_LT_OQ`: the ordered `<`, false for NaN, like Rust's and `cmpltps`.
             let pass = mask & _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(z, old)) as u32;
@@ -164,19 +166,16 @@ mod avx2 {
                 bit,
             ));
             let new = _mm256_blendv_ps(old, z, keep);
-            _mm_storeu_ps(top.as_mut_ptr(), _mm256_castps256_ps128(new));
-            _mm_storeu_ps(bottom.as_mut_ptr(), _mm256_extractf128_ps::<1>(new));
-            let old: __m256i = _mm256_set_m128i(
-                _mm_loadu_si128(bottom_id.as_ptr().cast::<__m128i>()),
-                _mm_loadu_si128(top_id.as_ptr().cast::<__m128i>()),
-            );
+            _mm_storeu_ps(top, _mm256_castps256_ps128(new));
+            _mm_storeu_ps(bottom, _mm256_extractf128_ps::<1>(new));
+            let old: __m256i = _mm256_set_m128i(_mm_loadu_si128(bottom_id), _mm_loadu_si128(top_id));
             let new = _mm256_castps_si256(_mm256_blendv_ps(
                 _mm256_castsi256_ps(old),
                 _mm256_castsi256_ps(id),
                 keep,
             ));
-            _mm_storeu_si128(top_id.as_mut_ptr().cast(), _mm256_castsi256_si128(new));
-            _mm_storeu_si128(bottom_id.as_mut_ptr().cast(), _mm256_extracti128_si256::<1>(new));
+            _mm_storeu_si128(top_id, _mm256_castsi256_si128(new));
+            _mm_storeu_si128(bottom_id, _mm256_extracti128_si256::<1>(new));
         }
     }
 
@@ -193,37 +192,59 @@ mod avx2 {
         // Blocks start at even columns and rows (`x0`, `y0`), as quads do.
         // The lanes the walk reads: up to its last block's right column and bottom row (the
         // steps past them wrap harmlessly, unread).
-        let last_x = x0 + (x1 - x0) / 4 * 4;
-        if !step::fits_i32(tri, [x0, y0, last_x + 3, (y1 & !1) + 1]) {
+        let (last_x, last_y) = (x0 + (x1 - x0) / 4 * 4, y1 & !1);
+        if !step::fits_i32(tri, [x0, y0, last_x + 3, last_y + 1]) {
             return false;
         }
+        // Only a row's last block can reach past the tile's right edge (into the next tile, or
+        // past an odd frame's edge), and only the last row of blocks past its bottom edge: their
+        // masks are made once, not per block.
+        let cols = if last_x + 4 <= rect.x1 {
+            0xff
+        } else {
+            0x11 * (0x0f >> (last_x + 4 - rect.x1))
+        };
+        let bottom = if last_y + 1 < rect.y1 { 0xff } else { 0x0f };
+        // Every block reads and writes four values from its top-left pixel's index and from
+        // the one below it; the first block's is the walk's smallest index, the last's the
+        // largest, so one check here holds for every block (`test`'s promise).
+        let stride = target.stride;
+        assert!(x0 >= target.x0 && y0 >= target.y0, "a walk starts inside its tile");
+        let (mut row_i, end) = (target.index(x0, y0), target.index(last_x, last_y) + stride + 4);
+        assert!(
+            end <= target.depth.len() && end <= ids.len(),
+            "a walk ends inside its tile"
+        );
+        let (depth, ids) = (target.depth.as_mut_ptr(), ids.as_mut_ptr());
         let w = Blocks::new(tri);
         let id = _mm256_set1_epi32(id as i32);
         let mut row: [__m256i; 3] =
             core::array::from_fn(|i| _mm256_add_epi32(_mm256_set1_epi32(tri.edges[i].at(x0, y0) as i32), w.lanes[i]));
-        let stride = target.stride;
         let mut y = y0;
-        while y <= y1 {
-            // A bottom row past the tile (odd frame heights) belongs to no one.
-            let rows = if y + 1 < rect.y1 { 0xff } else { 0x0f };
+        loop {
+            let rows = if y < last_y { 0xff } else { bottom };
             let mut e = row;
-            let mut x = x0;
-            while x <= x1 {
-                // Columns past the tile's right edge belong to the next tile (or to no one).
-                let cols = if x + 4 <= rect.x1 {
-                    0xff
-                } else {
-                    0x11 * (0x0f >> (x + 4 - rect.x1))
-                };
-                let mask = w.mask(&e) & rows & cols;
+            let (mut x, mut i) = (x0, row_i);
+            loop {
+                let last = x == last_x;
+                let mask = w.mask(&e) & rows & if last { cols } else { 0xff };
                 if mask != 0 {
-                    test(target.depth, ids, target.index(x, y), stride, w.depths(&e), mask, id);
+                    // SAFETY: block `(x, y)` of the walk, inside the rectangle checked above.
+                    unsafe { test(depth, ids, i, stride, w.depths(&e), mask, id) };
+                }
+                if last {
+                    break;
                 }
                 e = step(&e, &w.right);
                 x += 4;
+                i += 4;
+            }
+            if y == last_y {
+                break;
             }
             row = step(&row, &w.down);
             y += 2;
+            row_i += 2 * stride;
         }
         true
     }
