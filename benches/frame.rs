@@ -312,8 +312,15 @@ fn front_end(c: &mut Criterion) {
         let (mut batches, mut verts) = (Vec::new(), raster::setup::Vertices::default());
         c.bench_function(&format!("stage/clip_setup/{name}"), |b| {
             b.iter(|| {
-                let stats =
-                    raster::setup::run_binned::<S>(&clip, &mesh.triangles, cfg, &mut batches, &mut verts, false);
+                let stats = raster::setup::run_binned::<S>(
+                    &clip,
+                    &mesh.triangles,
+                    cfg,
+                    &mut batches,
+                    &mut verts,
+                    false,
+                    shader.isa(),
+                );
                 black_box(stats.triangles_drawn)
             })
         });

@@ -48,6 +48,10 @@ impl Shader for Unshaded {
     fn clear_color(&self) -> Vec3 {
         Vec3::ZERO
     }
+    /// The modes' set, so that it sets up its triangles as they do.
+    fn isa(&self) -> Isa {
+        self.u.isa
+    }
 }
 
 /// What one round renders: the four modes and the raster-only frame.

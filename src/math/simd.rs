@@ -11,7 +11,8 @@
 //! ([`crate::color::encode_slice`], whose table read is a gather in AVX2), and the
 //! visibility pass's walk in 4×2 blocks ([`crate::raster::block`]), one call per triangle,
 //! and the shading pass's gather of a batch of visible pixels into lanes
-//! ([`crate::raster::gather`]); the rasterizer learns the set from
+//! ([`crate::raster::gather`]), and the set-up of eight triangles at once
+//! ([`crate::raster::setup`]); the rasterizer learns the set from
 //! [`crate::raster::Shader::isa`]. AVX2 holds eight lanes
 //! to SSE2's four, with the blends and the 32-bit integer lanes that the weave and the noise
 //! want.
@@ -158,8 +159,8 @@ mod tests {
         }
         // lit fabric lanes and their lights, the model's points, Phong's fragments, Gouraud's
         // vertices, Blinn–Phong's lights, the sRGB encoder, the visibility pass's blocks, the
-        // shading pass's gather.
-        assert_eq!(copies, 9);
+        // shading pass's gather, the triangle setup's groups of eight.
+        assert_eq!(copies, 10);
     }
 
     #[test]

@@ -287,7 +287,15 @@ impl Pipeline {
         let t0 = std::time::Instant::now();
         vertex::run_into(shader, vertices, &mut self.clip);
         let t1 = std::time::Instant::now();
-        let mut stats = setup::run_binned::<S>(&self.clip, triangles, cfg, &mut self.batches, &mut self.verts, true);
+        let mut stats = setup::run_binned::<S>(
+            &self.clip,
+            triangles,
+            cfg,
+            &mut self.batches,
+            &mut self.verts,
+            true,
+            shader.isa(),
+        );
         let t2 = std::time::Instant::now();
         let (img, shaded) = tile::render(shader, &self.batches, cfg, &mut self.scratch, self.spare.take());
         let t3 = std::time::Instant::now();

@@ -24,6 +24,7 @@ use super::clip::{self, ClipVolume, Clipped};
 use super::vertex::ClipVertex;
 use super::{Cull, RasterConfig, Shader, Stats};
 use crate::math::lanes::{all, each, trunc_small};
+use crate::math::simd::Isa;
 use rayon::prelude::*;
 
 /// Half-extent of the guard band in pixels (see the module docs for why it bounds overflow).
@@ -132,7 +133,8 @@ const _: () = {
 /// any thread count.
 pub fn run<S: Shader>(clip: &[ClipVertex], triangles: &[[u32; 3]], cfg: &RasterConfig) -> (Batch, Stats) {
     let (mut batches, mut verts) = (Vec::new(), Vertices::default());
-    let stats = run_binned::<S>(clip, triangles, cfg, &mut batches, &mut verts, false);
+    // The oracle sets up one triangle at a time, whatever the CPU (`avx2::set_up_eight`).
+    let stats = run_binned::<S>(clip, triangles, cfg, &mut batches, &mut verts, false, Isa::BASELINE);
     let mut all = Batch {
         nvary: S::INTERPOLATED,
         ..Batch::default()
@@ -185,7 +187,9 @@ pub struct Vertices {
 /// Clips, sets up and (with `bin`) bins every triangle, one [`Batch`] per chunk of `CHUNK`
 /// input triangles, in parallel. The batches are kept from frame to frame, so that a steady
 /// stream of frames allocates nothing here, and nothing is concatenated: the tiles read the
-/// batches in order. So is `verts` ([`Vertices`]).
+/// batches in order. So is `verts` ([`Vertices`]). With AVX2 in `isa`, runs of eight
+/// triangles inside the clip volume are set up together (`avx2::set_up_eight`); the
+/// triangles are the same.
 pub fn run_binned<S: Shader>(
     clip: &[ClipVertex],
     triangles: &[[u32; 3]],
@@ -193,6 +197,7 @@ pub fn run_binned<S: Shader>(
     batches: &mut Vec<Batch>,
     verts: &mut Vertices,
     bin: bool,
+    isa: Isa,
 ) -> Stats {
     const {
         assert!(
@@ -232,6 +237,10 @@ pub fn run_binned<S: Shader>(
             }
         });
     let (codes, snapped) = (&verts.codes[..], &verts.snapped[..]);
+    #[cfg(target_arch = "x86_64")]
+    let lanes = isa.avx2() && avx2::can_gather(snapped);
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = isa;
     batches.resize_with(triangles.len().div_ceil(CHUNK), Batch::default);
     triangles
         .par_chunks(CHUNK)
@@ -241,15 +250,38 @@ pub fn run_binned<S: Shader>(
             out.vary.clear();
             out.nvary = S::INTERPOLATED;
             let mut stats = Stats::default();
+            // Runs of `GROUP` triangles inside the clip volume are set up together where
+            // `lanes`; the others one at a time, a group of `GROUP` where a group has one that
+            // is not.
+            #[cfg(target_arch = "x86_64")]
+            if lanes {
+                let mut groups = chunk.chunks_exact(GROUP);
+                for g in &mut groups {
+                    // Chunks of exactly `GROUP`: the conversion cannot fail.
+                    let g: &[[u32; 3]; GROUP] = g.try_into().unwrap();
+                    let t = g.map(|t| t.map(|i| i as usize));
+                    if t.iter().flatten().fold(0, |c, &i| c | codes[i]) == 0 {
+                        // SAFETY: `lanes` says the CPU has AVX2 and `can_gather` holds; the
+                        // indices are in range of `codes` (just read), which is as long as
+                        // `clip` and `snapped`.
+                        unsafe { avx2::set_up_eight::<S>(&t, clip, snapped, cfg, out, &mut stats) };
+                        continue;
+                    }
+                    for t in g {
+                        one_triangle::<S>(t, (clip, codes, snapped), &vol, cfg, out, &mut stats);
+                    }
+                }
+                for t in groups.remainder() {
+                    one_triangle::<S>(t, (clip, codes, snapped), &vol, cfg, out, &mut stats);
+                }
+            } else {
+                for t in chunk {
+                    one_triangle::<S>(t, (clip, codes, snapped), &vol, cfg, out, &mut stats);
+                }
+            }
+            #[cfg(not(target_arch = "x86_64"))]
             for t in chunk {
-                let t = t.map(|i| i as usize);
-                let v = [&clip[t[0]], &clip[t[1]], &clip[t[2]]];
-                stats.triangles_in += 1;
-                let pre = Corners {
-                    codes: t.map(|i| codes[i]),
-                    snapped: t.map(|i| &snapped[i]),
-                };
-                clip_and_setup::<S>(&vol, v, &pre, cfg, out, &mut stats);
+                one_triangle::<S>(t, (clip, codes, snapped), &vol, cfg, out, &mut stats);
             }
             if bin {
                 bins::bin_into(&out.tris, cfg, &mut out.bins);
@@ -260,6 +292,28 @@ pub fn run_binned<S: Shader>(
             a += b;
             a
         })
+}
+
+/// [`clip_and_setup`] of triangle `t` (indices into the clip-space vertices `v.0`, whose
+/// outcodes and snaps are `v.1` and `v.2`). A function, inlined: as a closure LLVM kept it out
+/// of line, a call per triangle.
+#[inline(always)]
+fn one_triangle<S: Shader>(
+    t: &[u32; 3],
+    (clip, codes, snapped): (&[ClipVertex], &[u8], &[Snapped]),
+    vol: &ClipVolume,
+    cfg: &RasterConfig,
+    out: &mut Batch,
+    stats: &mut Stats,
+) {
+    let t = t.map(|i| i as usize);
+    let v = [&clip[t[0]], &clip[t[1]], &clip[t[2]]];
+    stats.triangles_in += 1;
+    let pre = Corners {
+        codes: t.map(|i| codes[i]),
+        snapped: t.map(|i| &snapped[i]),
+    };
+    clip_and_setup::<S>(vol, v, &pre, cfg, out, stats);
 }
 
 /// The clip volume of a frame: near, far, and a guard band of [`GUARD_BAND_PX`].
@@ -280,6 +334,8 @@ pub struct Corners<'a> {
 /// Clips one triangle (whose vertices' outcodes and snaps are `pre`) and appends the set-up
 /// pieces, with shader `S`'s varyings, to `out`. Generic over the shader for the varying count
 /// only: copies of a known length compile to a few moves instead of three `memcpy` calls.
+/// Inlined into each loop of [`run_binned`]: called, it cost ~5% more instructions.
+#[inline(always)]
 pub fn clip_and_setup<S: Shader>(
     vol: &ClipVolume,
     v: [&ClipVertex; 3],
@@ -319,13 +375,349 @@ fn push<S: Shader>(
     stats: &mut Stats,
 ) {
     if let Some((t, order)) = setup(*snapped, cfg) {
-        let first = if S::TWO_SIDED && !t.front { S::INTERPOLATED } else { 0 };
-        out.tris.push(t);
-        for i in order {
-            out.vary
-                .extend_from_slice(&piece[i].vary[first..first + S::INTERPOLATED]);
+        append::<S>(t, order, piece, out, stats);
+    }
+}
+
+/// Appends a set-up triangle whose vertices, in its order `order`, are `piece`'s, with their
+/// varyings ([`append_vary`]), to `out`.
+#[inline(always)]
+fn append<S: Shader>(t: Triangle, order: [usize; 3], piece: &[&ClipVertex; 3], out: &mut Batch, stats: &mut Stats) {
+    let first = if S::TWO_SIDED && !t.front { S::INTERPOLATED } else { 0 };
+    out.tris.push(t);
+    for i in order {
+        out.vary
+            .extend_from_slice(&piece[i].vary[first..first + S::INTERPOLATED]);
+    }
+    stats.triangles_drawn += 1;
+}
+
+/// Appends the varyings of a set-up triangle whose vertices, in its order `order`, are
+/// `piece`'s (for a two-sided shader the shown side's, by `front`: [`Shader::TWO_SIDED`]).
+#[inline(always)]
+fn append_vary<S: Shader>(front: bool, order: [usize; 3], piece: &[&ClipVertex; 3], out: &mut Batch) {
+    let first = if S::TWO_SIDED && !front { S::INTERPOLATED } else { 0 };
+    for i in order {
+        out.vary
+            .extend_from_slice(&piece[i].vary[first..first + S::INTERPOLATED]);
+    }
+}
+
+/// Triangles per [`avx2::set_up_eight`] call.
+const GROUP: usize = 8;
+
+/// [`setup`] of eight triangles at once, one per lane of an AVX2 register: the same integers
+/// and the same `1 / area`, so the same triangles, appended in the same order.
+///
+/// One at a time, a triangle's set-up took ~320 instructions (callgrind, the bench scene): its
+/// area, bounding box, three edges and fill rules, each a few dependent scalar operations and
+/// a branch. Written over arrays of eight lanes, LLVM left most of it scalar; here each step is
+/// a few instructions for all eight, and a triangle is written out as three 32-byte rows of a
+/// transpose.
+///
+/// Only triangles inside the clip volume come here, whose vertices are inside the guard band:
+/// their snapped coordinates fit in 28 bits (module docs), so they are `i32` lanes (the low
+/// words of [`Snapped::p`]), as are the edges' extents (29 bits); the area and the edges'
+/// constant terms are `i64` lanes, sums of products of sign-extended `i32`s (`vpmuldq`).
+///
+/// Clip, setup and bin of the bench scene's Gouraud frame: 26.9 → 20.3 M instructions
+/// (callgrind, 1 thread); the set-up's share of a 1-thread bench's perf samples ~−22%. What is
+/// left is mostly copying each triangle's varyings, and the vertices' cache misses there.
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod avx2 {
+    use super::super::vertex::ClipVertex;
+    use super::super::{Cull, RasterConfig, Shader, Stats};
+    use super::{Batch, GROUP, HALF, Snapped, Triangle, append_vary};
+    use core::arch::x86_64::{
+        __m256i, _mm256_add_epi32, _mm256_add_epi64, _mm256_and_si256, _mm256_andnot_si256, _mm256_blend_epi32,
+        _mm256_blendv_ps, _mm256_castps_si256, _mm256_castsi256_ps, _mm256_cmpeq_epi32, _mm256_cmpeq_epi64,
+        _mm256_cmpgt_epi32, _mm256_cmpgt_epi64, _mm256_div_ps, _mm256_i32gather_epi32, _mm256_loadu_ps,
+        _mm256_loadu_si256, _mm256_max_epi32, _mm256_min_epi32, _mm256_movemask_ps, _mm256_mul_epi32, _mm256_or_si256,
+        _mm256_permute2x128_si256, _mm256_set1_epi32, _mm256_set1_ps, _mm256_setzero_si256, _mm256_srai_epi32,
+        _mm256_srli_epi64, _mm256_storeu_si256, _mm256_sub_epi32, _mm256_sub_epi64, _mm256_unpackhi_epi32,
+        _mm256_unpackhi_epi64, _mm256_unpacklo_epi32, _mm256_unpacklo_epi64,
+    };
+
+    // SAFETY (every `unsafe` block but the gathers and the stores, which say why they are in
+    // bounds): AVX2 register arithmetic, in functions compiled with AVX2 and called only where
+    // the CPU has it.
+
+    /// Four-byte words of a [`Snapped`]: where [`set_up_eight`] gathers from.
+    const WORDS: usize = size_of::<Snapped>() / 4;
+    const _: () = {
+        use core::mem::offset_of;
+        assert!(size_of::<Snapped>() == 24 && offset_of!(Snapped, p) == 0);
+        assert!(offset_of!(Snapped, z) == 16 && offset_of!(Snapped, inv_w) == 20);
+        // A triangle is written as three rows of eight words.
+        assert!(size_of::<Triangle>() == 3 * 32);
+    };
+
+    /// Whether [`set_up_eight`] can gather from `snapped`: every word's index fits in `i32`.
+    pub fn can_gather(snapped: &[Snapped]) -> bool {
+        snapped.len() < i32::MAX as usize / WORDS
+    }
+
+    /// `a·b − c·d` per lane, in `i64`: the even lanes' products and the odd lanes'.
+    #[inline(always)]
+    fn cross(a: __m256i, b: __m256i, c: __m256i, d: __m256i) -> [__m256i; 2] {
+        unsafe {
+            let odd = |v: __m256i| _mm256_srli_epi64::<32>(v);
+            [
+                _mm256_sub_epi64(_mm256_mul_epi32(a, b), _mm256_mul_epi32(c, d)),
+                _mm256_sub_epi64(_mm256_mul_epi32(odd(a), odd(b)), _mm256_mul_epi32(odd(c), odd(d))),
+            ]
         }
-        stats.triangles_drawn += 1;
+    }
+
+    /// Each `i32` lane's mask from the `i64` comparisons of its even and odd halves.
+    #[inline(always)]
+    fn lanes_of(even: __m256i, odd: __m256i) -> __m256i {
+        unsafe { _mm256_blend_epi32::<0b1010_1010>(even, odd) }
+    }
+
+    /// The 8 × 8 transpose of `r` (row `i` is word `i` of eight triangles): word `k` of the
+    /// result holds triangle `k`'s eight words.
+    #[inline(always)]
+    fn transpose(r: [__m256i; 8]) -> [__m256i; 8] {
+        unsafe {
+            let t = [
+                _mm256_unpacklo_epi32(r[0], r[1]),
+                _mm256_unpackhi_epi32(r[0], r[1]),
+                _mm256_unpacklo_epi32(r[2], r[3]),
+                _mm256_unpackhi_epi32(r[2], r[3]),
+                _mm256_unpacklo_epi32(r[4], r[5]),
+                _mm256_unpackhi_epi32(r[4], r[5]),
+                _mm256_unpacklo_epi32(r[6], r[7]),
+                _mm256_unpackhi_epi32(r[6], r[7]),
+            ];
+            let u = [
+                _mm256_unpacklo_epi64(t[0], t[2]),
+                _mm256_unpackhi_epi64(t[0], t[2]),
+                _mm256_unpacklo_epi64(t[1], t[3]),
+                _mm256_unpackhi_epi64(t[1], t[3]),
+                _mm256_unpacklo_epi64(t[4], t[6]),
+                _mm256_unpackhi_epi64(t[4], t[6]),
+                _mm256_unpacklo_epi64(t[5], t[7]),
+                _mm256_unpackhi_epi64(t[5], t[7]),
+            ];
+            [
+                _mm256_permute2x128_si256::<0x20>(u[0], u[4]),
+                _mm256_permute2x128_si256::<0x20>(u[1], u[5]),
+                _mm256_permute2x128_si256::<0x20>(u[2], u[6]),
+                _mm256_permute2x128_si256::<0x20>(u[3], u[7]),
+                _mm256_permute2x128_si256::<0x31>(u[0], u[4]),
+                _mm256_permute2x128_si256::<0x31>(u[1], u[5]),
+                _mm256_permute2x128_si256::<0x31>(u[2], u[6]),
+                _mm256_permute2x128_si256::<0x31>(u[3], u[7]),
+            ]
+        }
+    }
+
+    /// An edge's `c` as its low and high words per lane, from its even and odd lanes.
+    #[inline(always)]
+    fn words_of([even, odd]: [__m256i; 2]) -> [__m256i; 2] {
+        unsafe {
+            let (a, b) = (_mm256_unpacklo_epi32(even, odd), _mm256_unpackhi_epi32(even, odd));
+            [_mm256_unpacklo_epi64(a, b), _mm256_unpackhi_epi64(a, b)]
+        }
+    }
+
+    /// `if m { a } else { b }` per lane (`m` all ones or all zeros).
+    #[inline(always)]
+    fn select(m: __m256i, a: __m256i, b: __m256i) -> __m256i {
+        unsafe {
+            _mm256_castps_si256(_mm256_blendv_ps(
+                _mm256_castsi256_ps(b),
+                _mm256_castsi256_ps(a),
+                _mm256_castsi256_ps(m),
+            ))
+        }
+    }
+
+    #[inline(always)]
+    fn sub(a: __m256i, b: __m256i) -> __m256i {
+        unsafe { _mm256_sub_epi32(a, b) }
+    }
+
+    /// Vertex `v` of each lane's triangle: its snapped `x`, `y` and its `z`, `1/w` (as bits).
+    ///
+    /// SAFETY: as [`set_up_eight`]'s.
+    #[inline(always)]
+    unsafe fn gather(snapped: &[Snapped], t: &[[usize; 3]; GROUP], v: usize) -> [__m256i; 4] {
+        let at: [i32; GROUP] = core::array::from_fn(|l| (t[l][v] * WORDS) as i32);
+        let base = snapped.as_ptr().cast::<i32>();
+        // SAFETY: each index is a `Snapped` of `snapped` whose word index fits in `i32` (the
+        // caller's promise); words 0, 2, 4 and 5 of one are `p[0]`'s low half, `p[1]`'s, `z`
+        // and `inv_w` (layout asserted above).
+        unsafe {
+            let at = _mm256_loadu_si256(at.as_ptr().cast());
+            [
+                _mm256_i32gather_epi32::<4>(base, at),
+                _mm256_i32gather_epi32::<4>(base.add(2), at),
+                _mm256_i32gather_epi32::<4>(base.add(4), at),
+                _mm256_i32gather_epi32::<4>(base.add(5), at),
+            ]
+        }
+    }
+
+    /// `lo` as `setup`'s first pixel: `−⌊(128 − lo) / 256⌋`, at least 0 (the arithmetic shift
+    /// is `div_euclid` by 256).
+    #[inline(always)]
+    fn first_pixel(lo: __m256i) -> __m256i {
+        unsafe {
+            let q = _mm256_srai_epi32::<8>(sub(_mm256_set1_epi32(HALF as i32), lo));
+            _mm256_max_epi32(sub(_mm256_setzero_si256(), q), _mm256_setzero_si256())
+        }
+    }
+
+    /// `hi` as `setup`'s last pixel: `⌊(hi − 128) / 256⌋`, below `end`.
+    #[inline(always)]
+    fn last_pixel(hi: __m256i, end: u32) -> __m256i {
+        unsafe {
+            let q = _mm256_srai_epi32::<8>(sub(hi, _mm256_set1_epi32(HALF as i32)));
+            _mm256_min_epi32(q, _mm256_set1_epi32(end as i32 - 1))
+        }
+    }
+
+    /// The edge from `p` to `q` (`[x, y]` lanes): `Edge::new`'s `da`, `db`, `c` as its two
+    /// words, and its fill-rule bias (all ones for −1).
+    #[inline(always)]
+    fn edge(p: [__m256i; 2], q: [__m256i; 2]) -> [__m256i; 5] {
+        unsafe {
+            let (da, db) = (sub(p[1], q[1]), sub(q[0], p[0]));
+            let c = cross(p[0], q[1], p[1], q[0]);
+            // `HALF·da + HALF·db`: the sum is below 2^29, and its product by 128 an `i64`.
+            let (sum, half) = (_mm256_add_epi32(da, db), _mm256_set1_epi32(HALF as i32));
+            let c = [
+                _mm256_add_epi64(c[0], _mm256_mul_epi32(sum, half)),
+                _mm256_add_epi64(c[1], _mm256_mul_epi32(_mm256_srli_epi64::<32>(sum), half)),
+            ];
+            let [lo, hi] = words_of(c);
+            let zero = _mm256_setzero_si256();
+            let top_left = _mm256_or_si256(
+                _mm256_cmpgt_epi32(da, zero),
+                _mm256_and_si256(_mm256_cmpeq_epi32(da, zero), _mm256_cmpgt_epi32(db, zero)),
+            );
+            [lo, hi, da, db, _mm256_andnot_si256(top_left, _mm256_set1_epi32(-1))]
+        }
+    }
+
+    /// Sets up the triangles `t` (indices into `clip` and `snapped`), all inside the clip
+    /// volume, as `super::push` sets up each, and appends them with their varyings to `out`.
+    ///
+    /// SAFETY: the CPU must have AVX2; every index must be in range of `clip` and `snapped`,
+    /// and [`can_gather`] hold of `snapped`.
+    #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+    pub unsafe fn set_up_eight<S: Shader>(
+        t: &[[usize; 3]; GROUP],
+        clip: &[ClipVertex],
+        snapped: &[Snapped],
+        cfg: &RasterConfig,
+        out: &mut Batch,
+        stats: &mut Stats,
+    ) {
+        stats.triangles_in += GROUP as u64;
+        // SAFETY: the caller's promise.
+        let [[x0, y0, z0, w0], [x1, y1, z1, w1], [x2, y2, z2, w2]] =
+            unsafe { [gather(snapped, t, 0), gather(snapped, t, 1), gather(snapped, t, 2)] };
+        let zero = _mm256_setzero_si256();
+        // doubled_area; y points down on screen, so a front face's area is negative.
+        let area = cross(sub(x1, x0), sub(y2, y0), sub(y1, y0), sub(x2, x0));
+        let front = lanes_of(_mm256_cmpgt_epi64(zero, area[0]), _mm256_cmpgt_epi64(zero, area[1]));
+        let empty = lanes_of(_mm256_cmpeq_epi64(area[0], zero), _mm256_cmpeq_epi64(area[1], zero));
+        let culled = match cfg.cull {
+            Cull::None => zero,
+            Cull::Back => _mm256_andnot_si256(front, _mm256_set1_epi32(-1)),
+            Cull::Front => front,
+        };
+        let bounds = [
+            first_pixel(_mm256_min_epi32(_mm256_min_epi32(x0, x1), x2)),
+            first_pixel(_mm256_min_epi32(_mm256_min_epi32(y0, y1), y2)),
+            last_pixel(_mm256_max_epi32(_mm256_max_epi32(x0, x1), x2), cfg.width),
+            last_pixel(_mm256_max_epi32(_mm256_max_epi32(y0, y1), y2), cfg.height),
+        ];
+        let dropped = _mm256_or_si256(
+            _mm256_or_si256(empty, culled),
+            _mm256_or_si256(
+                _mm256_cmpgt_epi32(bounds[0], bounds[2]),
+                _mm256_cmpgt_epi32(bounds[1], bounds[3]),
+            ),
+        );
+        let keep = !_mm256_movemask_ps(_mm256_castsi256_ps(dropped)) as u32 & 0xff;
+        if keep == 0 {
+            return;
+        }
+        // The vertices in positive order: 0, 1, 2, or 0, 2, 1 where the area is negative.
+        let swap = front;
+        let p = [
+            [x0, y0],
+            [select(swap, x2, x1), select(swap, y2, y1)],
+            [select(swap, x1, x2), select(swap, y1, y2)],
+        ];
+        // edges_of: edge `i` opposite vertex `i`.
+        let [e0, e1, e2] = [edge(p[1], p[2]), edge(p[2], p[0]), edge(p[0], p[1])];
+        let (z1, z2, w1, w2) = (
+            select(swap, z2, z1),
+            select(swap, z1, z2),
+            select(swap, w2, w1),
+            select(swap, w1, w2),
+        );
+        // `1 / area` as `setup` takes it, `|area|` rounded to f32 a lane at a time (AVX2
+        // converts no `i64`), then divided in lanes.
+        let mut halves = [[0i64; 4]; 2];
+        // SAFETY: two 32-byte stores into `[i64; 4]`s.
+        unsafe {
+            _mm256_storeu_si256(halves[0].as_mut_ptr().cast(), area[0]);
+            _mm256_storeu_si256(halves[1].as_mut_ptr().cast(), area[1]);
+        }
+        let magnitude: [f32; GROUP] = core::array::from_fn(|l| halves[l % 2][l / 2].abs() as f32);
+        // SAFETY: a 32-byte load of `[f32; 8]`.
+        let inv_area = unsafe { _mm256_div_ps(_mm256_set1_ps(1.0), _mm256_loadu_ps(magnitude.as_ptr())) };
+        // The last word: the three biases' bytes and the facing's.
+        let flags = _mm256_or_si256(
+            _mm256_or_si256(
+                _mm256_and_si256(e0[4], _mm256_set1_epi32(0xff)),
+                _mm256_and_si256(e1[4], _mm256_set1_epi32(0xff00)),
+            ),
+            _mm256_or_si256(
+                _mm256_and_si256(e2[4], _mm256_set1_epi32(0xff_0000)),
+                _mm256_and_si256(front, _mm256_set1_epi32(0x0100_0000)),
+            ),
+        );
+        // A triangle's 24 words, in `Triangle`'s layout, as three rows of eight.
+        let rows = [
+            transpose([e0[0], e0[1], e0[2], e0[3], e1[0], e1[1], e1[2], e1[3]]),
+            transpose([e2[0], e2[1], e2[2], e2[3], bounds[0], bounds[1], bounds[2], bounds[3]]),
+            transpose([z0, z1, z2, w0, w1, w2, _mm256_castps_si256(inv_area), flags]),
+        ];
+        out.tris.reserve(GROUP);
+        let len = out.tris.len();
+        let dst = out.tris.spare_capacity_mut().as_mut_ptr().cast::<__m256i>();
+        let mut n = 0;
+        for l in 0..GROUP {
+            // SAFETY: triangle `n < GROUP` of the spare capacity reserved above, 96 bytes
+            // written as three 32-byte rows. A dropped lane's are written over by the next
+            // kept one, or left past the length.
+            unsafe {
+                for (k, row) in rows.iter().enumerate() {
+                    _mm256_storeu_si256(dst.add(3 * n + k), row[l]);
+                }
+            }
+            n += (keep >> l & 1) as usize;
+        }
+        // SAFETY: the first `n` spare triangles are written, every byte (the layout has no
+        // padding: `Triangle`'s assertions), with valid values: `front` is 0 or 1.
+        unsafe { out.tris.set_len(len + n) };
+        let swapped = _mm256_movemask_ps(_mm256_castsi256_ps(swap)) as u32;
+        let mut left = keep;
+        while left != 0 {
+            let l = left.trailing_zeros() as usize;
+            left &= left - 1;
+            let order = if swapped >> l & 1 != 0 { [0, 2, 1] } else { [0, 1, 2] };
+            let piece = [&clip[t[l][0]], &clip[t[l][1]], &clip[t[l][2]]];
+            append_vary::<S>(swapped >> l & 1 != 0, order, &piece, out);
+        }
+        stats.triangles_drawn += n as u64;
     }
 }
 
@@ -635,6 +1027,76 @@ mod tests {
         }
         // The back triangle's vertices in setup's positive order: as submitted, 0, 2, 1.
         assert_eq!(batch.vary_of(1), [-1.0, -3.0, -2.0]);
+    }
+
+    /// Every field of a set-up triangle, floats as bits.
+    fn fields(t: &Triangle) -> ([Edge; 3], [i32; 4], [u32; 7], [i8; 3], bool) {
+        let f = |v: [f32; 3]| v.map(f32::to_bits);
+        let (z, w) = (f(t.z), f(t.inv_w));
+        let floats = [z[0], z[1], z[2], w[0], w[1], w[2], t.inv_area.to_bits()];
+        (t.edges, [t.x0, t.y0, t.x1, t.y1], floats, t.bias, t.front)
+    }
+
+    /// Eight triangles at a time in AVX2 lanes give the triangles, varyings and counts of
+    /// the one-triangle setup: random vertices of every reach inside the guard band (most
+    /// near the frame, some far outside it, some on one point or one line), both windings,
+    /// every cull mode, odd frame sizes.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn eight_at_a_time_set_up_as_one_does() {
+        if !Isa::detect().avx2() {
+            return;
+        }
+        let mut rng = crate::math::xorshift::XorShift32(0x5e7_0b1e);
+        let mut kept = 0;
+        for round in 0..3000u32 {
+            let cfg = RasterConfig {
+                width: [64, 1280, 33][round as usize % 3],
+                height: [48, 720, 17][round as usize % 3],
+                tile: 16,
+                cull: [Cull::None, Cull::Back, Cull::Front][(round / 3) as usize % 3],
+            };
+            let reach = [1 << 10, 1 << 14, 1 << 20, 1 << 27][(round / 9) as usize % 4] as u32;
+            let coord = |rng: &mut crate::math::xorshift::XorShift32| {
+                let c = (rng.bits() % (2 * reach)) as i64 - reach as i64;
+                // A third of the points on a pixel centre or a pixel edge.
+                if rng.bits() % 3 == 0 { c & !127 } else { c }
+            };
+            let snapped: Vec<Snapped> = (0..12)
+                .map(|_| Snapped {
+                    p: [coord(&mut rng), coord(&mut rng)],
+                    z: f32::from_bits(rng.bits() % 0x3f80_0000),
+                    inv_w: f32::from_bits(rng.bits()),
+                })
+                .collect();
+            let clip: Vec<ClipVertex> = (0..12)
+                .map(|i| ClipVertex {
+                    pos: glam::Vec4::ONE,
+                    vary: core::array::from_fn(|k| [i as f32 + 1.0, -(i as f32) - 1.0][k.min(1)]),
+                })
+                .collect();
+            // Indices from 12 vertices: some triangles repeat a vertex (zero area).
+            let t: [[usize; 3]; GROUP] = core::array::from_fn(|_| core::array::from_fn(|_| rng.bits() as usize % 12));
+            let (mut one, mut eight) = (Batch::default(), Batch::default());
+            (one.nvary, eight.nvary) = (1, 1);
+            let (mut one_stats, mut eight_stats) = (Stats::default(), Stats::default());
+            for t in &t {
+                one_stats.triangles_in += 1;
+                let piece = t.map(|i| &clip[i]);
+                push::<TwoSided>(&piece, &t.map(|i| &snapped[i]), &cfg, &mut one, &mut one_stats);
+            }
+            // SAFETY: AVX2 is there (checked above); the indices are in range; 12 snaps gather.
+            unsafe { avx2::set_up_eight::<TwoSided>(&t, &clip, &snapped, &cfg, &mut eight, &mut eight_stats) };
+            assert_eq!(eight_stats, one_stats, "round {round}");
+            let (a, b): (Vec<_>, Vec<_>) = (
+                one.tris.iter().map(fields).collect(),
+                eight.tris.iter().map(fields).collect(),
+            );
+            assert_eq!(b, a, "round {round}: {t:?}");
+            assert_eq!(eight.vary, one.vary, "round {round}");
+            kept += one.tris.len();
+        }
+        assert!(kept > 3000, "only {kept} of 24000 triangles were kept");
     }
 
     #[test]
