@@ -480,36 +480,26 @@ pub(crate) mod avx2 {
     #[inline(always)]
     fn transpose(r: [__m256i; 8]) -> [__m256i; 8] {
         unsafe {
-            let t = [
-                _mm256_unpacklo_epi32(r[0], r[1]),
-                _mm256_unpackhi_epi32(r[0], r[1]),
-                _mm256_unpacklo_epi32(r[2], r[3]),
-                _mm256_unpackhi_epi32(r[2], r[3]),
-                _mm256_unpacklo_epi32(r[4], r[5]),
-                _mm256_unpackhi_epi32(r[4], r[5]),
-                _mm256_unpacklo_epi32(r[6], r[7]),
-                _mm256_unpackhi_epi32(r[6], r[7]),
-            ];
-            let u = [
-                _mm256_unpacklo_epi64(t[0], t[2]),
-                _mm256_unpackhi_epi64(t[0], t[2]),
-                _mm256_unpacklo_epi64(t[1], t[3]),
-                _mm256_unpackhi_epi64(t[1], t[3]),
-                _mm256_unpacklo_epi64(t[4], t[6]),
-                _mm256_unpackhi_epi64(t[4], t[6]),
-                _mm256_unpacklo_epi64(t[5], t[7]),
-                _mm256_unpackhi_epi64(t[5], t[7]),
-            ];
-            [
-                _mm256_permute2x128_si256::<0x20>(u[0], u[4]),
-                _mm256_permute2x128_si256::<0x20>(u[1], u[5]),
-                _mm256_permute2x128_si256::<0x20>(u[2], u[6]),
-                _mm256_permute2x128_si256::<0x20>(u[3], u[7]),
-                _mm256_permute2x128_si256::<0x31>(u[0], u[4]),
-                _mm256_permute2x128_si256::<0x31>(u[1], u[5]),
-                _mm256_permute2x128_si256::<0x31>(u[2], u[6]),
-                _mm256_permute2x128_si256::<0x31>(u[3], u[7]),
-            ]
+            // Pairs of rows interleaved word by word, then pairs of those by two words: each
+            // 128-bit half then holds four words of one triangle (the low half of triangles
+            // 0–3, the high of 4–7), which the last step puts together. Plain loops: closures
+            // here could be left out of line, without this function's AVX2.
+            let (mut t, mut u, mut out) = ([_mm256_setzero_si256(); 8], [_mm256_setzero_si256(); 8], r);
+            for k in 0..4 {
+                t[2 * k] = _mm256_unpacklo_epi32(r[2 * k], r[2 * k + 1]);
+                t[2 * k + 1] = _mm256_unpackhi_epi32(r[2 * k], r[2 * k + 1]);
+            }
+            for h in [0, 4] {
+                for k in 0..2 {
+                    u[h + 2 * k] = _mm256_unpacklo_epi64(t[h + k], t[h + k + 2]);
+                    u[h + 2 * k + 1] = _mm256_unpackhi_epi64(t[h + k], t[h + k + 2]);
+                }
+            }
+            for k in 0..4 {
+                out[k] = _mm256_permute2x128_si256::<0x20>(u[k], u[k + 4]);
+                out[k + 4] = _mm256_permute2x128_si256::<0x31>(u[k], u[k + 4]);
+            }
+            out
         }
     }
 
