@@ -259,8 +259,14 @@ pub fn run_binned<S: Shader>(
                 for g in &mut groups {
                     // Chunks of exactly `GROUP`: the conversion cannot fail.
                     let g: &[[u32; 3]; GROUP] = g.try_into().unwrap();
-                    let t = g.map(|t| t.map(|i| i as usize));
-                    if t.iter().flatten().fold(0, |c, &i| c | codes[i]) == 0 {
+                    // A plain loop: `array::map` here was left out of line, a call per triangle
+                    // and a tenth of the stage's time (perf).
+                    let (mut t, mut code) = ([[0; 3]; GROUP], 0);
+                    for (t, g) in t.iter_mut().zip(g) {
+                        *t = [g[0] as usize, g[1] as usize, g[2] as usize];
+                        code |= codes[t[0]] | codes[t[1]] | codes[t[2]];
+                    }
+                    if code == 0 {
                         // SAFETY: `lanes` says the CPU has AVX2 and `can_gather` holds; the
                         // indices are in range of `codes` (just read), which is as long as
                         // `clip` and `snapped`.
