@@ -426,7 +426,7 @@ const GROUP: usize = 8;
 /// words of [`Snapped::p`]), as are the edges' extents (29 bits); the area and the edges'
 /// constant terms are `i64` lanes, sums of products of sign-extended `i32`s (`vpmuldq`).
 ///
-/// Clip, setup and bin of the bench scene's Gouraud frame: 26.9 → 20.3 M instructions
+/// Clip, setup and bin of the bench scene's Gouraud frame: 26.9 → 19.3 M instructions
 /// (callgrind, 1 thread); the set-up's share of a 1-thread bench's perf samples ~−22%. What is
 /// left is mostly copying each triangle's varyings, and the vertices' cache misses there.
 #[cfg(target_arch = "x86_64")]
@@ -466,11 +466,14 @@ pub(crate) mod avx2 {
     /// `a·b − c·d` per lane, in `i64`: the even lanes' products and the odd lanes'.
     #[inline(always)]
     fn cross(a: __m256i, b: __m256i, c: __m256i, d: __m256i) -> [__m256i; 2] {
+        // No closure for the odd lanes' shift: one left out of line would lose the AVX2 of
+        // the function it is inlined into.
         unsafe {
-            let odd = |v: __m256i| _mm256_srli_epi64::<32>(v);
+            let (oa, ob) = (_mm256_srli_epi64::<32>(a), _mm256_srli_epi64::<32>(b));
+            let (oc, od) = (_mm256_srli_epi64::<32>(c), _mm256_srli_epi64::<32>(d));
             [
                 _mm256_sub_epi64(_mm256_mul_epi32(a, b), _mm256_mul_epi32(c, d)),
-                _mm256_sub_epi64(_mm256_mul_epi32(odd(a), odd(b)), _mm256_mul_epi32(odd(c), odd(d))),
+                _mm256_sub_epi64(_mm256_mul_epi32(oa, ob), _mm256_mul_epi32(oc, od)),
             ]
         }
     }
@@ -582,7 +585,7 @@ pub(crate) mod avx2 {
         unsafe {
             let (da, db) = (sub(p[1], q[1]), sub(q[0], p[0]));
             let c = cross(p[0], q[1], p[1], q[0]);
-            // `HALF·da + HALF·db`: the sum is below 2^29, and its product by 128 an `i64`.
+            // `HALF·da + HALF·db`: the sum is below 2^30, and its product by 128 an `i64`.
             let (sum, half) = (_mm256_add_epi32(da, db), _mm256_set1_epi32(HALF as i32));
             let c = [
                 _mm256_add_epi64(c[0], _mm256_mul_epi32(sum, half)),
