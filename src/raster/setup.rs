@@ -389,12 +389,9 @@ fn push<S: Shader>(
 /// varyings ([`append_vary`]), to `out`.
 #[inline(always)]
 fn append<S: Shader>(t: Triangle, order: [usize; 3], piece: &[&ClipVertex; 3], out: &mut Batch, stats: &mut Stats) {
-    let first = if S::TWO_SIDED && !t.front { S::INTERPOLATED } else { 0 };
+    let front = t.front;
     out.tris.push(t);
-    for i in order {
-        out.vary
-            .extend_from_slice(&piece[i].vary[first..first + S::INTERPOLATED]);
-    }
+    append_vary::<S>(front, order, piece, out);
     stats.triangles_drawn += 1;
 }
 
