@@ -35,8 +35,15 @@ pub struct Points<const N: usize> {
 }
 
 /// [`super::filter::fade`].
+///
+/// Where every lane is at or below the band (`x ≤ lo`: the near field, most batches), each
+/// lane's `t` clamps to 0 (or −0, which `clamp` keeps), and `1 − t·t·(3 − 2t)` is exactly 1:
+/// that, without a division a lane. (A NaN lane is not `≤ lo`, and takes the formula.)
 #[inline(always)]
 fn fade<const N: usize>(x: [f32; N], lo: f32, hi: f32) -> [f32; N] {
+    if all(each::<bool, N>(|i| x[i] <= lo)) {
+        return [1.0; N];
+    }
     each(|i| {
         let t = ((x[i] - lo) / (hi - lo)).clamp(0.0, 1.0);
         1.0 - t * t * (3.0 - 2.0 * t)
@@ -291,13 +298,27 @@ impl Model {
         let (cy, cf) = (sh.c_y, sh.c_f);
         let (inv_x, inv_y) = (1.0 / (lx + 2.0), 1.0 / (ly + 2.0));
         let full_mean = mean_abs_deformation([cf], [cy])[0];
-        let unfaded = all(each::<bool, N>(|i| (twist[i] == 1.0) & (curvature[i] == 1.0)));
-        let (ex, ey, faded_mean) = if unfaded {
-            let [wx, wy] = widen([inv_x, inv_y], [0.0; 2]);
+        let [wx, wy] = widen([inv_x, inv_y], [0.0; 2]);
+        let curved = all(each::<bool, N>(|i| curvature[i] == 1.0));
+        let (ex, ey, faded_mean) = if curved && all(each::<bool, N>(|i| twist[i] == 1.0)) {
             (
                 select(warp, [wy; N], [wx; N]),
                 select(warp, [wx; N], [wy; N]),
                 [full_mean; N],
+            )
+        } else if curved {
+            // The twist fades first (at 1/N_s of the cells the curvature does): in most of the
+            // band's batches (three in five of the bench scene's) only the twist has faded. The
+            // curvature's variance is then `(c_y² − c_y²)/3 = +0` in every lane, which leaves
+            // its exponent the one `widen` gives at 0: `wy`, in ex for the warp and in ey for
+            // the weft, where the twist's widened one goes in the other. Two divisions a lane
+            // fewer, the same numbers.
+            let var_twist: [f32; N] = each(|i| (cf * cf - c_f[i] * c_f[i]) / 3.0);
+            let twisted = widen([inv_x; N], var_twist);
+            (
+                select(warp, [wy; N], twisted),
+                select(warp, twisted, [wy; N]),
+                mean_abs_deformation(c_f, c_y),
             )
         } else {
             let var_twist: [f32; N] = each(|i| (cf * cf - c_f[i] * c_f[i]) / 3.0);

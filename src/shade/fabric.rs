@@ -369,10 +369,18 @@ mod tests {
     /// Random quads near the default scene's cloth: positions in the unit box, unnormalised
     /// normals and tangents (some zero, some facing away), UV footprints from a tenth of a cell
     /// to several cells per pixel (the far field), now and then a huge or non-finite UV.
-    fn quad(rng: &mut Rng) -> Quad {
+    ///
+    /// With `near`, the UV steps are at most `near`, not 0.1, and at least a twentieth of it.
+    /// Where `near` is a fifth of a cell per pixel, a whole batch of 32 is as close as a batch
+    /// of the cloth in front of the camera: the filter fades the twist (`N_s` to the cell) but
+    /// not the yarn. Such batches take the model's shortcuts.
+    fn quad(rng: &mut Rng, near: Option<f32>) -> Quad {
         let mut q = [[0.0; MAX_VARYINGS]; 4];
         let (u0, v0) = (rng.range(-2.0, 2.0), rng.range(-2.0, 2.0));
-        let step = 10f32.powf(rng.range(-4.0, -1.0));
+        let step = match near {
+            Some(top) => top * 10f32.powf(rng.range(-1.3, 0.0)),
+            None => 10f32.powf(rng.range(-4.0, -1.0)),
+        };
         for (l, lane) in q.iter_mut().enumerate() {
             for x in &mut lane[..10] {
                 *x = rng.range(-1.0, 1.0);
@@ -418,8 +426,11 @@ mod tests {
             model: Model::new(params),
         };
         let mut rng = Rng(0x1234_5678);
+        // A fifth of a cell per pixel at most: the footprint's longer axis is at most 1.5
+        // steps of the ends or the picks.
+        let near = 0.2 / (1.5 * params.ends.max(params.picks));
         for n in 0..12_000 / B {
-            let quads: [Quad; B] = core::array::from_fn(|_| quad(&mut rng));
+            let quads: [Quad; B] = core::array::from_fn(|_| quad(&mut rng, (n % 4 == 1).then_some(near)));
             let front = n % 3 != 0;
             let frags: [Fragment<'_>; B] =
                 core::array::from_fn(|l| Fragment::new(&quads[l], (l + n) % 4, 0, 0, 0.5, front ^ (l == 2)));
