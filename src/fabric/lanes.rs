@@ -299,14 +299,14 @@ impl Model {
         let (inv_x, inv_y) = (1.0 / (lx + 2.0), 1.0 / (ly + 2.0));
         let full_mean = mean_abs_deformation([cf], [cy])[0];
         let [wx, wy] = widen([inv_x, inv_y], [0.0; 2]);
-        let curved = all(each::<bool, N>(|i| curvature[i] == 1.0));
-        let (ex, ey, faded_mean) = if curved && all(each::<bool, N>(|i| twist[i] == 1.0)) {
+        let curvature_unfaded = all(each::<bool, N>(|i| curvature[i] == 1.0));
+        let (ex, ey, faded_mean) = if curvature_unfaded && all(each::<bool, N>(|i| twist[i] == 1.0)) {
             (
                 select(warp, [wy; N], [wx; N]),
                 select(warp, [wx; N], [wy; N]),
                 [full_mean; N],
             )
-        } else if curved {
+        } else if curvature_unfaded {
             // The twist fades first (at 1/N_s of the cells the curvature does): in most of the
             // band's batches (three in five of the bench scene's) only the twist has faded. The
             // curvature's variance is then `(c_y² − c_y²)/3 = +0` in every lane, which leaves
