@@ -252,7 +252,8 @@ pub fn run_binned<S: Shader>(
             let mut stats = Stats::default();
             // Runs of `GROUP` triangles inside the clip volume are set up together where
             // `lanes`; the others one at a time, a group of `GROUP` where a group has one that
-            // is not.
+            // is not, and whatever follows the last whole group.
+            let mut rest = chunk;
             #[cfg(target_arch = "x86_64")]
             if lanes {
                 let mut groups = chunk.chunks_exact(GROUP);
@@ -277,16 +278,9 @@ pub fn run_binned<S: Shader>(
                         one_triangle::<S>(t, (clip, codes, snapped), &vol, cfg, out, &mut stats);
                     }
                 }
-                for t in groups.remainder() {
-                    one_triangle::<S>(t, (clip, codes, snapped), &vol, cfg, out, &mut stats);
-                }
-            } else {
-                for t in chunk {
-                    one_triangle::<S>(t, (clip, codes, snapped), &vol, cfg, out, &mut stats);
-                }
+                rest = groups.remainder();
             }
-            #[cfg(not(target_arch = "x86_64"))]
-            for t in chunk {
+            for t in rest {
                 one_triangle::<S>(t, (clip, codes, snapped), &vol, cfg, out, &mut stats);
             }
             if bin {
