@@ -253,9 +253,8 @@ pub fn run_binned<S: Shader>(
             // Runs of `GROUP` triangles inside the clip volume are set up together where
             // `lanes`; the others one at a time, a group of `GROUP` where a group has one that
             // is not, and whatever follows the last whole group.
-            let mut rest = chunk;
             #[cfg(target_arch = "x86_64")]
-            if lanes {
+            let rest = if lanes {
                 let mut groups = chunk.chunks_exact(GROUP);
                 for g in &mut groups {
                     // Chunks of exactly `GROUP`: the conversion cannot fail.
@@ -278,8 +277,12 @@ pub fn run_binned<S: Shader>(
                         one_triangle::<S>(t, (clip, codes, snapped), &vol, cfg, out, &mut stats);
                     }
                 }
-                rest = groups.remainder();
-            }
+                groups.remainder()
+            } else {
+                chunk
+            };
+            #[cfg(not(target_arch = "x86_64"))]
+            let rest = chunk;
             for t in rest {
                 one_triangle::<S>(t, (clip, codes, snapped), &vol, cfg, out, &mut stats);
             }
