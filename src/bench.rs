@@ -10,7 +10,7 @@
 
 use crate::math::simd::Isa;
 use crate::mesh::Mesh;
-use crate::raster::{ClipVertex, Encoding, Fragment, RasterConfig, Shader};
+use crate::raster::{ClipVertex, Color, Encoding, Fragment, RasterConfig, Shader};
 use crate::render::{self, RenderOptions};
 use crate::scene::Scene;
 use crate::shade::blinn_phong::{Gouraud, Phong};
@@ -34,16 +34,21 @@ pub struct Unshaded {
     pub u: Uniforms,
 }
 
+/// The raster-only frame's one colour.
+const GREY: Vec3 = Vec3::splat(0.5);
+
 impl Shader for Unshaded {
     type Vertex = crate::mesh::Vertex;
     const VARYINGS: usize = 0;
     const ENCODING: Encoding = Encoding::Direct;
+    /// Gouraud's forward blocks, less its interpolation.
+    const COLOR: Color = Color::Constant(GREY);
     fn vertex(&self, v: &Self::Vertex) -> ClipVertex {
         self.u.clip(v)
     }
     #[inline]
     fn fragment(&self, _f: &Fragment<'_>) -> Vec3 {
-        Vec3::splat(0.5)
+        GREY
     }
     fn clear_color(&self) -> Vec3 {
         Vec3::ZERO

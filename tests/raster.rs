@@ -5,7 +5,7 @@
 use glam::{Vec3, Vec4};
 use proptest::prelude::*;
 use woven::math::simd::Isa;
-use woven::raster::{self, Blend, ClipVertex, Cull, Encoding, Fragment, RasterConfig, Shader};
+use woven::raster::{self, Blend, ClipVertex, Color, Cull, Encoding, Fragment, RasterConfig, Shader};
 
 /// A vertex at pixel position (x, y) with one varying.
 #[derive(Clone, Copy)]
@@ -110,6 +110,50 @@ impl Shader for Sloped {
     }
     fn fragment(&self, f: &Fragment<'_>) -> Vec3 {
         Vec3::new(f.get(0) / 255.0, 0.0, 0.0)
+    }
+    fn clear_color(&self) -> Vec3 {
+        Vec3::ZERO
+    }
+    fn isa(&self) -> Isa {
+        self.isa
+    }
+}
+
+/// Drawn forward with a colour the rasterizer knows ([`Shader::COLOR`]): three varyings that
+/// vary across each triangle, in perspective (each vertex its own `w`), as they are
+/// (`CONSTANT` false), or one constant colour. The resolve shows every bit of the float colour:
+/// each channel's byte is the XOR of its bits' four bytes, which a flipped bit always changes.
+struct Tinted<const CONSTANT: bool> {
+    count: Count,
+    isa: Isa,
+}
+
+impl<const CONSTANT: bool> Shader for Tinted<CONSTANT> {
+    type Vertex = Px;
+    const VARYINGS: usize = 3;
+    const ENCODING: Encoding = Encoding::Direct;
+    const COLOR: Color = if CONSTANT {
+        Color::Constant(Vec3::new(0.3, 0.6, 0.9))
+    } else {
+        Color::Varyings
+    };
+    fn vertex(&self, v: &Px) -> ClipVertex {
+        let mut c = self.count.vertex(v);
+        let h = (v.x * 0.123 + v.y * 0.077 + v.id * 0.31).fract();
+        c.pos.z = (h - 0.5) * 1.6;
+        c.pos *= 0.5 + 3.0 * (v.x * 0.031 + v.id * 0.17).fract();
+        c.vary[..3].copy_from_slice(&[v.id / 80.0, h, (v.y * 0.013).fract()]);
+        c
+    }
+    fn fragment(&self, f: &Fragment<'_>) -> Vec3 {
+        if CONSTANT { Vec3::new(0.3, 0.6, 0.9) } else { f.vec3(0) }
+    }
+    fn resolve(&self, c: Vec3) -> Vec3 {
+        let fold = |v: f32| {
+            let b = v.to_bits();
+            (b ^ b >> 8 ^ b >> 16 ^ b >> 24) as u8 as f32 / 255.0
+        };
+        Vec3::new(fold(c.x), fold(c.y), fold(c.z))
     }
     fn clear_color(&self) -> Vec3 {
         Vec3::ZERO
@@ -399,6 +443,56 @@ fn visibility_blocks_and_quads_agree_with_the_oracle() {
         for tile in [8, 10, 16, 34, 64] {
             let (img, _) = raster::draw(&shader(isa), &v, &tris, &cfg(w, h, tile));
             assert!(img == reference, "{}, tile {tile}", isa.name());
+        }
+    }
+}
+
+/// The same triangles as [`visibility_blocks_and_quads_agree_with_the_oracle`], drawn
+/// forward with colours the rasterizer writes itself: in AVX2 4×2 blocks where the CPU has
+/// AVX2 (interpolated in eight lanes, stored with masks), in quads through the shader
+/// otherwise, and one fragment at a time by the oracle, every bit of every colour the same.
+#[test]
+fn forward_colour_blocks_and_quads_agree_with_the_oracle() {
+    let (w, h) = (53, 45);
+    let mut seed = 0x9e37_79b9_u32;
+    let mut next = |range: f32| {
+        seed ^= seed << 13;
+        seed ^= seed >> 17;
+        seed ^= seed << 5;
+        (seed as f32 / u32::MAX as f32) * range
+    };
+    let mut v = Vec::new();
+    for t in 0..80 {
+        let id = (t + 1) as f32;
+        let reach = [3.0, 12.0, 40.0, 3000.0][t % 4];
+        let (cx, cy) = (next(w as f32), next(h as f32));
+        for _ in 0..3 {
+            v.push(pid(
+                snap(cx + next(2.0 * reach) - reach),
+                snap(cy + next(2.0 * reach) - reach),
+                id,
+            ));
+        }
+    }
+    let tris: Vec<[u32; 3]> = (0..80).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
+    let count = || Count {
+        w: w as f32,
+        h: h as f32,
+    };
+    let varyings = |isa| Tinted::<false> { count: count(), isa };
+    let constant = |isa| Tinted::<true> { count: count(), isa };
+    let reference = raster::naive::draw(&varyings(Isa::BASELINE), &v, &tris, &cfg(w, h, 8)).0;
+    let plain = raster::naive::draw(&constant(Isa::BASELINE), &v, &tris, &cfg(w, h, 8)).0;
+    let shown: std::collections::BTreeSet<[u8; 3]> = reference.pixels().map(|p| p.0).collect();
+    assert!(shown.len() > 500, "{} colours show", shown.len());
+    let covered = plain.pixels().filter(|p| p.0 != [0; 3]).count();
+    assert!(covered > (w * h / 2) as usize, "{covered} pixels covered");
+    for isa in [Isa::BASELINE, Isa::detect()] {
+        for tile in [8, 10, 16, 34, 64] {
+            let (img, _) = raster::draw(&varyings(isa), &v, &tris, &cfg(w, h, tile));
+            assert!(img == reference, "varyings, {}, tile {tile}", isa.name());
+            let (img, _) = raster::draw(&constant(isa), &v, &tris, &cfg(w, h, tile));
+            assert!(img == plain, "constant, {}, tile {tile}", isa.name());
         }
     }
 }

@@ -1,5 +1,6 @@
-//! The visibility pass's walk in 4×2 blocks, eight pixels in the eight lanes of an AVX2
-//! register per edge.
+//! Triangles walked in 4×2 blocks, eight pixels in the eight lanes of an AVX2 register per
+//! edge: the visibility pass's walk ([`visible`]) and the forward path's where the rasterizer
+//! knows the colour itself ([`colors`]).
 //!
 //! The visibility pass (`tile::visibility`) needs no quads: nothing is interpolated and
 //! nothing differentiated, only each pixel's coverage, its depth, the LESS test against the
@@ -10,14 +11,23 @@
 //! A walk visits about half as many blocks as quads, with one unpredictable branch per block
 //! where the quad walk had one per quad.
 //!
+//! A forward tile needs quads only for its shader's derivatives and calls. Where the colour is
+//! a constant or the first three varyings as interpolated ([`Shader::COLOR`]: Gouraud), there
+//! is no call to make, so its blocks interpolate the three in eight lanes, with
+//! `fragment::interpolate`'s products and sums in its order, and store the passing lanes'
+//! colours with `vmaskmovps`, which writes only them and reads nothing.
+//!
 //! Each lane's value is its pixel's edge function, an integer, converted to a float as the quad
 //! walk converts it (`step`); its depth is the same expression of the same floats
 //! ([`super::fragment::bary_depth`]); and each pixel of a triangle is tested once, against the
-//! depth the triangles before it left. So the depths and ids are the quad walk's, bit for bit,
-//! which the tests check. Only walks whose lane values fit in `i32`
+//! depth the triangles before it left. So the depths, ids and colours are the quad walk's, bit
+//! for bit, which the tests check. Only walks whose lane values fit in `i32`
 //! ([`super::step::fits_i32`], with the block's reach) run here, and only where the CPU has
 //! AVX2 (an [`Isa`] says so); the others take the quad walk.
+//!
+//! [`Shader::COLOR`]: super::Shader::COLOR
 
+use super::Color;
 use super::bin::TileRect;
 use super::fragment::Target;
 use super::setup::Triangle;
@@ -49,19 +59,53 @@ pub fn visible(
     false
 }
 
+/// Walks `tri` over `bounds` as [`visible`] does, writing the depth and colour of every pixel
+/// it covers that passes the LESS test: `color`, which is not [`Color::Shaded`]; for
+/// [`Color::Varyings`], the first three of the `n` varyings per vertex in `vary` (the
+/// triangle's, `setup::Batch::vary_of`), interpolated. `None`, with nothing written, where
+/// [`visible`] would return `false`; otherwise the number of pixels written.
+#[inline(always)]
+pub fn colors(
+    isa: Isa,
+    tri: &Triangle,
+    rect: TileRect,
+    bounds: [i32; 4],
+    target: &mut Target<'_>,
+    color: Color,
+    (vary, n): (&[f32], usize),
+) -> Option<u64> {
+    #[cfg(target_arch = "x86_64")]
+    if isa.avx2() {
+        // SAFETY (both): an `Isa` says AVX2 only where the CPU has it (`math::simd`).
+        return match color {
+            Color::Shaded => None,
+            Color::Varyings => {
+                assert!(n >= 3 && vary.len() >= 2 * n + 3, "a triangle's colours are cut short");
+                let v = core::array::from_fn(|j| core::array::from_fn(|k| vary[j * n + k]));
+                unsafe { avx2::colors(tri, rect, bounds, target, avx2::Interpolated(v)) }
+            }
+            Color::Constant(c) => unsafe { avx2::colors(tri, rect, bounds, target, avx2::Constant(c)) },
+        };
+    }
+    let _ = (isa, tri, rect, bounds, target, color, vary, n);
+    None
+}
+
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::super::fragment::Target;
     use super::super::step;
     use super::{TileRect, Triangle};
     use core::arch::x86_64::{
-        __m128i, __m256, __m256i, _CMP_LT_OQ, _mm_loadu_ps, _mm_loadu_si128, _mm_storeu_ps, _mm_storeu_si128,
-        _mm256_add_epi32, _mm256_add_ps, _mm256_and_si256, _mm256_blendv_ps, _mm256_castps_si256,
-        _mm256_castps256_ps128, _mm256_castsi256_ps, _mm256_castsi256_si128, _mm256_cmp_ps, _mm256_cmpeq_epi32,
-        _mm256_cvtepi32_ps, _mm256_extractf128_ps, _mm256_extracti128_si256, _mm256_movemask_ps, _mm256_mul_ps,
-        _mm256_or_si256, _mm256_set_epi32, _mm256_set_m128, _mm256_set_m128i, _mm256_set1_epi32, _mm256_set1_ps,
-        _mm256_setzero_si256, _mm256_sub_epi32,
+        __m128i, __m256, __m256i, _CMP_LT_OQ, _mm_castps_si128, _mm_loadu_ps, _mm_loadu_si128, _mm_maskstore_ps,
+        _mm_storeu_ps, _mm_storeu_si128, _mm256_add_epi32, _mm256_add_ps, _mm256_and_si256, _mm256_blendv_ps,
+        _mm256_castps_si256, _mm256_castps256_ps128, _mm256_castsi256_ps, _mm256_castsi256_si128, _mm256_cmp_ps,
+        _mm256_cmpeq_epi32, _mm256_cvtepi32_ps, _mm256_div_ps, _mm256_extractf128_ps, _mm256_extracti128_si256,
+        _mm256_movemask_ps, _mm256_mul_ps, _mm256_or_si256, _mm256_set_epi32, _mm256_set_m128, _mm256_set_m128i,
+        _mm256_set1_epi32, _mm256_set1_ps, _mm256_setzero_si256, _mm256_shuffle_ps, _mm256_sub_epi32,
+        _mm256_unpackhi_ps, _mm256_unpacklo_ps,
     };
+    use glam::Vec3;
 
     // SAFETY (every `unsafe` block but the loads and stores, which say why they are in
     // bounds): AVX2 register arithmetic, in functions compiled with AVX2 and called only where
@@ -128,15 +172,16 @@ mod avx2 {
             !out as u32 & 0xff
         }
 
-        /// Each lane's depth: `(b0·z0 + b1·z1) + b2·z2` with `bi = float(ei)·inv_area`, the
-        /// expression of `fragment::bary_depth`.
+        /// Each lane's screen-space barycentrics, `bi = float(ei)·inv_area`, and depth,
+        /// `(b0·z0 + b1·z1) + b2·z2`: the expression of `fragment::bary_depth`.
         #[inline(always)]
-        fn depths(&self, e: &[__m256i; 3]) -> __m256 {
-            let term = |i: usize| unsafe {
-                let b = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_sub_epi32(e[i], self.bias[i])), self.inv_area);
-                _mm256_mul_ps(b, self.z[i])
-            };
-            unsafe { _mm256_add_ps(_mm256_add_ps(term(0), term(1)), term(2)) }
+        fn depths(&self, e: &[__m256i; 3]) -> ([__m256; 3], __m256) {
+            let mut b = [unsafe { _mm256_set1_ps(0.0) }; 3];
+            for (j, b) in b.iter_mut().enumerate() {
+                *b = unsafe { _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_sub_epi32(e[j], self.bias[j])), self.inv_area) };
+            }
+            let term = |j: usize| unsafe { _mm256_mul_ps(b[j], self.z[j]) };
+            (b, unsafe { _mm256_add_ps(_mm256_add_ps(term(0), term(1)), term(2)) })
         }
     }
 
@@ -145,49 +190,29 @@ mod avx2 {
         core::array::from_fn(|i| unsafe { _mm256_add_epi32(v[i], by[i]) })
     }
 
-    /// The LESS test of a block's covered lanes (`mask`) whose top-left pixel is at buffer
-    /// index `i`, storing the depth and `id` of the lanes that pass.
-    ///
-    /// SAFETY: `depth` and `ids` must each hold four values from `i` and from `i + stride`
-    /// (the walk checks its whole rectangle once, [`visible`]: a bounds check per block was a
-    /// fifth of a covered block's instructions).
-    #[inline(always)]
-    unsafe fn test(depth: *mut f32, ids: *mut u32, i: usize, stride: usize, z: __m256, mask: u32, id: __m256i) {
-        // SAFETY: the four values at `i` and at `i + stride`, in bounds by the caller's promise.
-        unsafe {
-            let (top, bottom) = (depth.add(i), depth.add(i + stride));
-            let (top_id, bottom_id) = (ids.add(i).cast::<__m128i>(), ids.add(i + stride).cast::<__m128i>());
-            let old = _mm256_set_m128(_mm_loadu_ps(bottom), _mm_loadu_ps(top));
-            let bit = _mm256_set_epi32(128, 64, 32, 16, 8, 4, 2, 1);
-            // `_CMP_LT_OQ`: the ordered `<`, false for NaN, like Rust's and `cmpltps`.
-            let pass = mask & _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(z, old)) as u32;
-            let keep = _mm256_castsi256_ps(_mm256_cmpeq_epi32(
-                _mm256_and_si256(_mm256_set1_epi32(pass as i32), bit),
-                bit,
-            ));
-            let new = _mm256_blendv_ps(old, z, keep);
-            _mm_storeu_ps(top, _mm256_castps256_ps128(new));
-            _mm_storeu_ps(bottom, _mm256_extractf128_ps::<1>(new));
-            let old: __m256i = _mm256_set_m128i(_mm_loadu_si128(bottom_id), _mm_loadu_si128(top_id));
-            let new = _mm256_castps_si256(_mm256_blendv_ps(
-                _mm256_castsi256_ps(old),
-                _mm256_castsi256_ps(id),
-                keep,
-            ));
-            _mm_storeu_si128(top_id, _mm256_castsi256_si128(new));
-            _mm_storeu_si128(bottom_id, _mm256_extracti128_si256::<1>(new));
-        }
+    /// What a walk does with each block that covers a pixel.
+    trait Sink {
+        /// The block whose top-left pixel is at buffer index `i`, with its lanes' edge values
+        /// `e` and its covered lanes `mask`.
+        ///
+        /// SAFETY: the buffers the sink writes must each hold four values from `i` and from
+        /// `i + stride` (the walk checks its whole rectangle once, [`walk`]: a bounds check
+        /// per block was a fifth of a covered block's instructions).
+        unsafe fn block(&mut self, w: &Blocks, e: &[__m256i; 3], i: usize, stride: usize, mask: u32);
     }
 
-    /// [`super::visible`] in AVX2.
-    #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-    pub fn visible(
+    /// Walks `tri` over `[x0, y0, x1, y1]` in blocks, handing `sink` each that covers a pixel;
+    /// `false`, with nothing handed, where the walk's lane values do not all fit in `i32`.
+    /// `len` is the length of the shortest buffer `sink` writes, all of them laid out as
+    /// `target`'s.
+    #[inline(always)]
+    fn walk(
         tri: &Triangle,
         rect: TileRect,
         [x0, y0, x1, y1]: [i32; 4],
-        target: &mut Target<'_>,
-        ids: &mut [u32],
-        id: u32,
+        target: &Target<'_>,
+        len: usize,
+        sink: &mut impl Sink,
     ) -> bool {
         // Blocks start at even columns and rows (`x0`, `y0`), as quads do.
         // The lanes the walk reads: up to its last block's right column and bottom row (the
@@ -207,19 +232,15 @@ mod avx2 {
         let bottom = if last_y + 1 < rect.y1 { 0xff } else { 0x0f };
         // Every block reads and writes four values from its top-left pixel's index and from
         // the one below it; the first block's is the walk's smallest index, the last's the
-        // largest, so one check here holds for every block (`test`'s promise).
+        // largest, so one check here holds for every block (`Sink::block`'s promise).
         let stride = target.stride;
         assert!(x0 >= target.x0 && y0 >= target.y0, "a walk starts inside its tile");
         let (mut row_i, end) = (target.index(x0, y0), target.index(last_x, last_y) + stride + 4);
-        assert!(
-            end <= target.depth.len() && end <= ids.len(),
-            "a walk ends inside its tile"
-        );
-        let (depth, ids) = (target.depth.as_mut_ptr(), ids.as_mut_ptr());
+        assert!(end <= len, "a walk ends inside its tile");
         let w = Blocks::new(tri);
-        let id = _mm256_set1_epi32(id as i32);
-        let mut row: [__m256i; 3] =
-            core::array::from_fn(|i| _mm256_add_epi32(_mm256_set1_epi32(tri.edges[i].at(x0, y0) as i32), w.lanes[i]));
+        let mut row: [__m256i; 3] = core::array::from_fn(|i| unsafe {
+            _mm256_add_epi32(_mm256_set1_epi32(tri.edges[i].at(x0, y0) as i32), w.lanes[i])
+        });
         let mut y = y0;
         loop {
             let rows = if y < last_y { 0xff } else { bottom };
@@ -230,7 +251,7 @@ mod avx2 {
                 let mask = w.mask(&e) & rows & if last { cols } else { 0xff };
                 if mask != 0 {
                     // SAFETY: block `(x, y)` of the walk, inside the rectangle checked above.
-                    unsafe { test(depth, ids, i, stride, w.depths(&e), mask, id) };
+                    unsafe { sink.block(&w, &e, i, stride, mask) };
                 }
                 if last {
                     break;
@@ -247,5 +268,214 @@ mod avx2 {
             row_i += 2 * stride;
         }
         true
+    }
+
+    /// The LESS test of a block's covered lanes (`mask`) whose top-left pixel is at buffer
+    /// index `i`, storing the depth of the lanes that pass: those lanes (bits), and as a mask
+    /// of whole lanes.
+    ///
+    /// SAFETY: `depth` must hold four values from `i` and from `i + stride`.
+    #[inline(always)]
+    unsafe fn less(depth: *mut f32, i: usize, stride: usize, z: __m256, mask: u32) -> (u32, __m256) {
+        // SAFETY: the four values at `i` and at `i + stride`, in bounds by the caller's promise.
+        unsafe {
+            let (top, bottom) = (depth.add(i), depth.add(i + stride));
+            let old = _mm256_set_m128(_mm_loadu_ps(bottom), _mm_loadu_ps(top));
+            let bit = _mm256_set_epi32(128, 64, 32, 16, 8, 4, 2, 1);
+            // `_CMP_LT_OQ`: the ordered `<`, false for NaN, like Rust's and `cmpltps`.
+            let pass = mask & _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(z, old)) as u32;
+            let keep = _mm256_castsi256_ps(_mm256_cmpeq_epi32(
+                _mm256_and_si256(_mm256_set1_epi32(pass as i32), bit),
+                bit,
+            ));
+            let new = _mm256_blendv_ps(old, z, keep);
+            _mm_storeu_ps(top, _mm256_castps256_ps128(new));
+            _mm_storeu_ps(bottom, _mm256_extractf128_ps::<1>(new));
+            (pass, keep)
+        }
+    }
+
+    /// The visibility pass's blocks: the depth and id of each pixel that passes.
+    struct Ids {
+        depth: *mut f32,
+        ids: *mut u32,
+        id: __m256i,
+    }
+
+    impl Sink for Ids {
+        #[inline(always)]
+        unsafe fn block(&mut self, w: &Blocks, e: &[__m256i; 3], i: usize, stride: usize, mask: u32) {
+            // SAFETY: the four values at `i` and at `i + stride` of both buffers, in bounds by
+            // the caller's promise.
+            unsafe {
+                let (_, keep) = less(self.depth, i, stride, w.depths(e).1, mask);
+                let (top, bottom) = (
+                    self.ids.add(i).cast::<__m128i>(),
+                    self.ids.add(i + stride).cast::<__m128i>(),
+                );
+                let old: __m256i = _mm256_set_m128i(_mm_loadu_si128(bottom), _mm_loadu_si128(top));
+                let new = _mm256_castps_si256(_mm256_blendv_ps(
+                    _mm256_castsi256_ps(old),
+                    _mm256_castsi256_ps(self.id),
+                    keep,
+                ));
+                _mm_storeu_si128(top, _mm256_castsi256_si128(new));
+                _mm_storeu_si128(bottom, _mm256_extracti128_si256::<1>(new));
+            }
+        }
+    }
+
+    /// [`super::visible`] in AVX2.
+    #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+    pub fn visible(
+        tri: &Triangle,
+        rect: TileRect,
+        bounds: [i32; 4],
+        target: &mut Target<'_>,
+        ids: &mut [u32],
+        id: u32,
+    ) -> bool {
+        let len = target.depth.len().min(ids.len());
+        let mut sink = Ids {
+            depth: target.depth.as_mut_ptr(),
+            ids: ids.as_mut_ptr(),
+            id: _mm256_set1_epi32(id as i32),
+        };
+        walk(tri, rect, bounds, target, len, &mut sink)
+    }
+
+    /// Where a block's colours come from ([`super::colors`]).
+    pub trait Paint {
+        /// The colours' three channels at the block's lanes, from their barycentrics `b`.
+        fn channels(&self, b: &[__m256; 3], inv_w: &[__m256; 3]) -> [__m256; 3];
+    }
+
+    /// Varying `k` of vertex `j` at `[j][k]`, interpolated as `fragment::interpolate` does:
+    /// `p_j = b_j·(1/w_j)`, `r = 1/((p0 + p1) + p2)`, `((p0·v0 + p1·v1) + p2·v2)·r`.
+    pub struct Interpolated(pub [[f32; 3]; 3]);
+
+    impl Paint for Interpolated {
+        #[inline(always)]
+        fn channels(&self, b: &[__m256; 3], inv_w: &[__m256; 3]) -> [__m256; 3] {
+            let v = &self.0;
+            // Plain loops: a closure here, left out of line, would lose the caller's AVX2.
+            unsafe {
+                let mut p = [_mm256_set1_ps(0.0); 3];
+                for j in 0..3 {
+                    p[j] = _mm256_mul_ps(b[j], inv_w[j]);
+                }
+                let r = _mm256_div_ps(_mm256_set1_ps(1.0), _mm256_add_ps(_mm256_add_ps(p[0], p[1]), p[2]));
+                let mut c = [_mm256_set1_ps(0.0); 3];
+                for (k, c) in c.iter_mut().enumerate() {
+                    let s = _mm256_add_ps(
+                        _mm256_add_ps(
+                            _mm256_mul_ps(p[0], _mm256_set1_ps(v[0][k])),
+                            _mm256_mul_ps(p[1], _mm256_set1_ps(v[1][k])),
+                        ),
+                        _mm256_mul_ps(p[2], _mm256_set1_ps(v[2][k])),
+                    );
+                    *c = _mm256_mul_ps(s, r);
+                }
+                c
+            }
+        }
+    }
+
+    /// One colour everywhere.
+    pub struct Constant(pub Vec3);
+
+    impl Paint for Constant {
+        #[inline(always)]
+        fn channels(&self, _: &[__m256; 3], _: &[__m256; 3]) -> [__m256; 3] {
+            unsafe {
+                [
+                    _mm256_set1_ps(self.0.x),
+                    _mm256_set1_ps(self.0.y),
+                    _mm256_set1_ps(self.0.z),
+                ]
+            }
+        }
+    }
+
+    /// Four pixels' channels, lane by lane in each 128-bit half (`r`, `g`, `b`), as the
+    /// twelve floats of their `Vec3`s in a row: `r0 g0 b0 r1 | g1 b1 r2 g2 | b2 r3 g3 b3`.
+    #[inline(always)]
+    fn interleave([r, g, b]: [__m256; 3]) -> [__m256; 3] {
+        unsafe {
+            let (rg_lo, rg_hi) = (_mm256_unpacklo_ps(r, g), _mm256_unpackhi_ps(r, g));
+            let (br_lo, br_hi) = (_mm256_unpacklo_ps(b, r), _mm256_unpackhi_ps(b, r));
+            let (gb_lo, gb_hi) = (_mm256_unpacklo_ps(g, b), _mm256_unpackhi_ps(g, b));
+            [
+                // r0 g0 from rg_lo, b0 r1 from br_lo (b0 r0 b1 r1).
+                _mm256_shuffle_ps::<0b11_00_01_00>(rg_lo, br_lo),
+                // g1 b1 from gb_lo (g0 b0 g1 b1), r2 g2 from rg_hi (r2 g2 r3 g3).
+                _mm256_shuffle_ps::<0b01_00_11_10>(gb_lo, rg_hi),
+                // b2 r3 from br_hi (b2 r2 b3 r3), g3 b3 from gb_hi (g2 b2 g3 b3).
+                _mm256_shuffle_ps::<0b11_10_11_00>(br_hi, gb_hi),
+            ]
+        }
+    }
+
+    /// The forward blocks: the depth and colour of each pixel that passes.
+    struct Colors<P> {
+        depth: *mut f32,
+        /// The colour buffer's floats, three a pixel.
+        color: *mut f32,
+        inv_w: [__m256; 3],
+        paint: P,
+        written: u64,
+    }
+
+    impl<P: Paint> Sink for Colors<P> {
+        #[inline(always)]
+        unsafe fn block(&mut self, w: &Blocks, e: &[__m256i; 3], i: usize, stride: usize, mask: u32) {
+            // SAFETY: the four values at `i` and at `i + stride` of both buffers (twelve floats
+            // from `3i` and from `3(i + stride)` of the colours'), in bounds by the caller's
+            // promise. `vmaskmovps` writes only the lanes its mask selects.
+            unsafe {
+                let (b, z) = w.depths(e);
+                let (pass, keep) = less(self.depth, i, stride, z, mask);
+                if pass == 0 {
+                    return;
+                }
+                self.written += u64::from(pass.count_ones());
+                let rgb = interleave(self.paint.channels(&b, &self.inv_w));
+                let lanes = interleave([keep; 3]);
+                let (top, bottom) = (self.color.add(3 * i), self.color.add(3 * (i + stride)));
+                for q in 0..3 {
+                    let (m, c) = (lanes[q], rgb[q]);
+                    _mm_maskstore_ps(
+                        top.add(4 * q),
+                        _mm_castps_si128(_mm256_castps256_ps128(m)),
+                        _mm256_castps256_ps128(c),
+                    );
+                    _mm_maskstore_ps(
+                        bottom.add(4 * q),
+                        _mm_castps_si128(_mm256_extractf128_ps::<1>(m)),
+                        _mm256_extractf128_ps::<1>(c),
+                    );
+                }
+            }
+        }
+    }
+
+    /// [`super::colors`] in AVX2.
+    #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+    pub fn colors<P: Paint>(
+        tri: &Triangle,
+        rect: TileRect,
+        bounds: [i32; 4],
+        target: &mut Target<'_>,
+        paint: P,
+    ) -> Option<u64> {
+        let len = target.depth.len().min(target.color.len());
+        let mut sink = Colors {
+            depth: target.depth.as_mut_ptr(),
+            color: target.color.as_mut_ptr().cast::<f32>(),
+            inv_w: tri.inv_w.map(|v| _mm256_set1_ps(v)),
+            paint,
+            written: 0,
+        };
+        walk(tri, rect, bounds, target, len, &mut sink).then_some(sink.written)
     }
 }

@@ -60,6 +60,17 @@ pub enum Blend {
     Add,
 }
 
+/// What a fragment's colour is, as far as the rasterizer may know it ([`Shader::COLOR`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Color {
+    /// Whatever the shader computes.
+    Shaded,
+    /// Varyings 0, 1 and 2, as interpolated (Gouraud: the lit colour of the vertices).
+    Varyings,
+    /// The same colour at every fragment.
+    Constant(Vec3),
+}
+
 /// How the resolved linear value becomes 8 bits (see [`crate::color`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Encoding {
@@ -105,6 +116,12 @@ pub trait Shader: Sync {
     /// comes. The image is the same either way; deferring pays when a fragment costs more than
     /// finding and re-interpolating it (per-pixel lighting, the fabric), not for Gouraud.
     const DEFERRED: bool = false;
+    /// What [`Shader::fragment`] returns, where the rasterizer can write it without calling
+    /// the shader: then forward tiles with a depth test write it from their own interpolation
+    /// eight pixels at a time ([`block::colors`]), where the CPU has AVX2 and the walk fits in
+    /// `i32`, instead of handing quads to [`Shader::fragments`]. It must be exactly what
+    /// `fragment` returns (the tests hold the blocks to the quads and to the naive oracle).
+    const COLOR: Color = Color::Shaded;
     const BLEND: Blend = Blend::Replace;
     const ENCODING: Encoding = Encoding::Srgb;
 
@@ -145,9 +162,9 @@ pub trait Shader: Sync {
     /// The colour buffer's initial value.
     fn clear_color(&self) -> Vec3;
     /// The instruction set the rasterizer may use for this shader's frames besides the
-    /// baseline (today the visibility pass's 4×2 blocks, [`block`], and the sRGB resolve,
-    /// [`crate::color::encode_slice`]): the one the shader was made for, so that
-    /// `--simd baseline` runs the baseline end to end.
+    /// baseline (today the 4×2 blocks of the visibility pass and of the forward colours,
+    /// [`block`], and the sRGB resolve, [`crate::color::encode_slice`]): the one the shader
+    /// was made for, so that `--simd baseline` runs the baseline end to end.
     #[inline]
     fn isa(&self) -> crate::math::simd::Isa {
         crate::math::simd::Isa::BASELINE

@@ -22,7 +22,7 @@ use super::quad32;
 use super::setup::{Batch, Triangle};
 use super::step::{self, Step, Stepper, Stepper32};
 use super::target::{Buffers, Clear, cleared, resolve_row};
-use super::{Blend, RasterConfig, Shader};
+use super::{Blend, Color, RasterConfig, Shader};
 use crate::math::simd::Isa;
 use rayon::prelude::*;
 use std::sync::Mutex;
@@ -212,6 +212,8 @@ fn render_tile<S: Shader>(
         *drawn = recycle(table);
         return shaded;
     }
+    // Colours the rasterizer knows need no quads (`block::colors`); a test and a blend do.
+    let blocks = S::COLOR != Color::Shaded && S::DEPTH_TEST && S::BLEND == Blend::Replace;
     let mut sink = Forward {
         shader,
         target: &mut target,
@@ -227,6 +229,13 @@ fn render_tile<S: Shader>(
                 continue;
             }
             sink.vary = b.vary_of(i as usize);
+            if blocks {
+                let from = (sink.vary, S::INTERPOLATED);
+                if let Some(n) = block::colors(shader.isa(), tri, rect, bounds, sink.target, S::COLOR, from) {
+                    sink.shaded += n;
+                    continue;
+                }
+            }
             walk(tri, rect, bounds, &mut sink);
         }
     }

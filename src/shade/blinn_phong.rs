@@ -11,7 +11,7 @@ use crate::math::lanes::{V3, any, each, select};
 use crate::math::simd::Isa;
 use crate::mesh::Vertex;
 use crate::raster::vertex::BATCH;
-use crate::raster::{ClipVertex, Fragment, Pixels, Shader};
+use crate::raster::{ClipVertex, Color, Fragment, Pixels, Shader};
 use crate::scene::Material;
 use glam::Vec3;
 
@@ -194,6 +194,7 @@ impl Shader for Gouraud {
     type Vertex = Vertex;
     const VARYINGS: usize = 6;
     const TWO_SIDED: bool = true;
+    const COLOR: Color = Color::Varyings;
 
     fn vertex(&self, v: &Vertex) -> crate::raster::ClipVertex {
         let mut out = self.u.clip(v);
