@@ -402,13 +402,10 @@ fn odd_frame_sizes_keep_the_depth_test_of_the_oracle() {
     }
 }
 
-/// Overlapping triangles of every size at random depths, some reaching far past the frame
-/// (walks whose edge values need `i64`): the visibility pass in AVX2 4×2 blocks, where the CPU
-/// has AVX2, and in quads give the oracle's image, at an odd frame size and every tile size.
-#[test]
-fn visibility_blocks_and_quads_agree_with_the_oracle() {
-    let (w, h) = (53, 45);
-    let mut seed = 0x2545_f491_u32;
+/// 80 triangles around random points of a `w` × `h` frame (xorshift from `seed`), their
+/// vertices up to 3, 12, 40 or 3000 pixels away in turn, each carrying its number (1..=80) as
+/// its id.
+fn scattered(w: u32, h: u32, mut seed: u32) -> (Vec<Px>, Vec<[u32; 3]>) {
     let mut next = |range: f32| {
         seed ^= seed << 13;
         seed ^= seed >> 17;
@@ -428,7 +425,16 @@ fn visibility_blocks_and_quads_agree_with_the_oracle() {
             ));
         }
     }
-    let tris: Vec<[u32; 3]> = (0..80).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
+    (v, (0..80).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect())
+}
+
+/// Overlapping triangles of every size at random depths, some reaching far past the frame
+/// (walks whose edge values need `i64`): the visibility pass in AVX2 4×2 blocks, where the CPU
+/// has AVX2, and in quads give the oracle's image, at an odd frame size and every tile size.
+#[test]
+fn visibility_blocks_and_quads_agree_with_the_oracle() {
+    let (w, h) = (53, 45);
+    let (v, tris) = scattered(w, h, 0x2545_f491);
     let shader = |isa| Sloped {
         count: Count {
             w: w as f32,
@@ -454,27 +460,7 @@ fn visibility_blocks_and_quads_agree_with_the_oracle() {
 #[test]
 fn forward_colour_blocks_and_quads_agree_with_the_oracle() {
     let (w, h) = (53, 45);
-    let mut seed = 0x9e37_79b9_u32;
-    let mut next = |range: f32| {
-        seed ^= seed << 13;
-        seed ^= seed >> 17;
-        seed ^= seed << 5;
-        (seed as f32 / u32::MAX as f32) * range
-    };
-    let mut v = Vec::new();
-    for t in 0..80 {
-        let id = (t + 1) as f32;
-        let reach = [3.0, 12.0, 40.0, 3000.0][t % 4];
-        let (cx, cy) = (next(w as f32), next(h as f32));
-        for _ in 0..3 {
-            v.push(pid(
-                snap(cx + next(2.0 * reach) - reach),
-                snap(cy + next(2.0 * reach) - reach),
-                id,
-            ));
-        }
-    }
-    let tris: Vec<[u32; 3]> = (0..80).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
+    let (v, tris) = scattered(w, h, 0x9e37_79b9);
     let count = || Count {
         w: w as f32,
         h: h as f32,
