@@ -212,7 +212,8 @@ fn render_tile<S: Shader>(
         *drawn = recycle(table);
         return shaded;
     }
-    // Colours the rasterizer knows need no quads (`block::colors`); a test and a blend do.
+    // Colours the rasterizer knows need no quads (`block::colors`). The blocks do the LESS
+    // test and replace the pixel; other tests and blends take the quads.
     let blocks = S::COLOR != Color::Shaded && S::DEPTH_TEST && S::BLEND == Blend::Replace;
     let mut sink = Forward {
         shader,
