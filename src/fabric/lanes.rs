@@ -11,7 +11,7 @@
 
 use super::model::{FarField, Model};
 use crate::math::lanes::{V3, all, each, floor, is_finite, select, trunc_small};
-use crate::math::pow::pow_lanes_inline as pow_lanes;
+use crate::math::pow::pow_lanes_by16 as pow_lanes;
 use crate::math::simd::Isa;
 use core::f32::consts::PI;
 

@@ -51,6 +51,23 @@ pub fn pow_lanes<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
     pow_lanes_inline(x, y)
 }
 
+/// [`pow_lanes_inline`] over `N` lanes taken 16 at a time (`N` a multiple of 16; fewer lanes
+/// at once): the same bits lane for lane, since no lane's arithmetic reads another's. For the
+/// shaders' 32-lane batches: with AVX2 a 32-lane value is four registers, and pow's thirty
+/// live values spilled to the stack; at 16 half as many do.
+#[inline(always)]
+pub fn pow_lanes_by16<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
+    if N % 16 != 0 {
+        return pow_lanes_inline(x, y);
+    }
+    let mut out = [0.0; N];
+    for c in (0..N).step_by(16) {
+        let part = pow_lanes_inline::<16>(each(|i| x[c + i]), each(|i| y[c + i]));
+        out[c..c + 16].copy_from_slice(&part);
+    }
+    out
+}
+
 /// [`pow_lanes`], always inlined: for code compiled in more than one instruction set
 /// ([`super::simd`]), each copy of which must hold its own.
 #[inline(always)]
@@ -287,6 +304,43 @@ mod tests {
             let x = [0; 4].map(|_| next() as f32 / u32::MAX as f32);
             let y = [0; 4].map(|_| (next() as f32 / u32::MAX as f32) * 1e6);
             check4(x, y);
+        }
+    }
+
+    /// [`pow_lanes_by16`] at the shaders' widths, 32 and 16, and at 8 (one call of
+    /// [`pow_lanes_inline`]): every lane libm's, with the special values among random ones so
+    /// that some chunks take the fallback and their neighbours do not.
+    #[test]
+    fn by16_is_libm_in_every_lane() {
+        fn check<const N: usize>(x: [f32; N], y: [f32; N]) {
+            let got = pow_lanes_by16(x, y);
+            for i in 0..N {
+                let want = libm::powf(x[i], y[i]);
+                assert!(
+                    same(got[i], want),
+                    "N = {N}, lane {i}: pow({:e}, {:e}) = {:e}, libm says {want:e}",
+                    x[i],
+                    y[i],
+                    got[i]
+                );
+            }
+        }
+        let specials = [0.0f32, -1.0, f32::INFINITY, f32::NAN, 1e-40, 1.0];
+        let mut rng = crate::math::xorshift::XorShift32(0xb16_0001);
+        let pick = |rng: &mut crate::math::xorshift::XorShift32| {
+            let b = rng.bits();
+            if b % 17 == 0 {
+                specials[(b >> 8) as usize % specials.len()]
+            } else {
+                0.25 + 0.75 * (b >> 8) as f32 / (1 << 24) as f32
+            }
+        };
+        for _ in 0..4000 {
+            let x: [f32; 32] = core::array::from_fn(|_| pick(&mut rng));
+            let y: [f32; 32] = core::array::from_fn(|i| [32.0, 5.7, 100.0, 0.3][i % 4]);
+            check(x, y);
+            check::<16>(core::array::from_fn(|i| x[i]), core::array::from_fn(|i| y[i]));
+            check::<8>(core::array::from_fn(|i| x[i]), core::array::from_fn(|i| y[i]));
         }
     }
 }
