@@ -16,7 +16,7 @@
 //! * [`at_most`]: whether every depth in the buffer over the walk's pixels is at or below that
 //!   floor, read straight from the buffer, so nothing has to be kept up to date as triangles
 //!   are drawn (a hierarchical depth buffer would have to be). A row at a time, four depths an
-//!   instruction, with an answer at the first row that holds a nearer depth.
+//!   instruction (eight with AVX2), with an answer at the first row that holds a nearer depth.
 //!
 //! On that frame the test skips 35k of the 59k walks, at about 100 instructions a walk; the
 //! tile stage went from 101.0 M to 78.4 M instructions (callgrind, 1 thread). The naive
@@ -24,6 +24,7 @@
 
 use super::fragment::Target;
 use super::setup::Triangle;
+use crate::math::simd::Isa;
 
 /// Below this smallest vertex depth the floor is 0 (see [`depth_floor`]'s proof: the products
 /// may then be subnormal, and their absolute rounding error is not covered by the margin).
@@ -72,11 +73,18 @@ pub fn depth_floor(tri: &Triangle) -> f32 {
 /// Each row is read four depths at a time and then two (rows are padded so that both fit).
 /// The depths are never NaN, so `>` decides.
 #[inline(always)]
-pub fn at_most(target: &Target<'_>, [x0, y0, x1, y1]: [i32; 4], floor: f32) -> bool {
+pub fn at_most(isa: Isa, target: &Target<'_>, [x0, y0, x1, y1]: [i32; 4], floor: f32) -> bool {
     debug_assert!(x0 % 2 == 0 && y0 <= y1 && x0 <= x1);
     let n = ((x1 | 1) - x0 + 1) as usize;
     let rows = (y1 - y0 + 1) as usize;
-    imp::at_most(target.depth, target.index(x0, y0), target.stride, [n, rows], floor)
+    let start = target.index(x0, y0);
+    #[cfg(target_arch = "x86_64")]
+    if isa.avx2() {
+        // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
+        return unsafe { avx2::at_most(target.depth, start, target.stride, [n, rows], floor) };
+    }
+    let _ = isa;
+    imp::at_most(target.depth, start, target.stride, [n, rows], floor)
 }
 
 /// Whether no pixel of `tri` in `bounds` (`[x0, y0, x1, y1]` as the walk takes it: `x0` even,
@@ -84,9 +92,9 @@ pub fn at_most(target: &Target<'_>, [x0, y0, x1, y1]: [i32; 4], floor: f32) -> b
 /// [`depth_floor`] is at or behind every depth there, which are never NaN (a NaN never passes
 /// the test that writes them, and the clear is +∞).
 #[inline(always)]
-pub fn hidden(tri: &Triangle, target: &Target<'_>, bounds: [i32; 4]) -> bool {
+pub fn hidden(isa: Isa, tri: &Triangle, target: &Target<'_>, bounds: [i32; 4]) -> bool {
     let floor = depth_floor(tri);
-    floor > f32::NEG_INFINITY && at_most(target, bounds, floor)
+    floor > f32::NEG_INFINITY && at_most(isa, target, bounds, floor)
 }
 
 #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
@@ -115,6 +123,53 @@ mod imp {
                     v = _mm_max_ps(v, _mm_castsi128_ps(_mm_unpacklo_epi64(pair, pair)));
                 }
                 if _mm_movemask_ps(_mm_cmpgt_ps(v, f)) != 0 {
+                    return false;
+                }
+                row = row.add(stride);
+            }
+            true
+        }
+    }
+}
+
+/// [`imp::at_most`] eight depths an instruction: a row of a walk up to 8 wide (most of the
+/// bench scene's) is one masked load, one compare and one `movmskps`, where SSE2 takes a loop
+/// of four-wide loads and a pair. The lanes past `n` are masked off in the load, which reads
+/// nothing there, and in the compare's bits.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use core::arch::x86_64::{
+        _CMP_GT_OQ, _mm256_cmp_ps, _mm256_cmpgt_epi32, _mm256_loadu_ps, _mm256_maskload_ps, _mm256_movemask_ps,
+        _mm256_or_ps, _mm256_set1_epi32, _mm256_set1_ps, _mm256_setr_epi32, _mm256_setzero_ps,
+    };
+
+    /// [`super::imp::at_most`] in AVX2.
+    #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+    pub fn at_most(depth: &[f32], start: usize, stride: usize, [n, rows]: [usize; 2], floor: f32) -> bool {
+        assert!(rows >= 1 && start + (rows - 1) * stride + n <= depth.len());
+        let (whole, rest) = (n / 8, n % 8);
+        let f = _mm256_set1_ps(floor);
+        // The first `rest` lanes of the last load: their sign bits set.
+        let tail = _mm256_cmpgt_epi32(
+            _mm256_set1_epi32(rest as i32),
+            _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+        );
+        let keep = (1u32 << rest) - 1;
+        // SAFETY: row `r` is `depth[start + r·stride..][..n]`, inside `depth` by the assertion;
+        // each full load reads 8 depths of it, and the masked load only its last `rest`.
+        unsafe {
+            let mut row = depth.as_ptr().add(start);
+            for _ in 0..rows {
+                let mut over = _mm256_setzero_ps();
+                for c in 0..whole {
+                    over = _mm256_or_ps(over, _mm256_cmp_ps::<_CMP_GT_OQ>(_mm256_loadu_ps(row.add(8 * c)), f));
+                }
+                let mut beyond = _mm256_movemask_ps(over) as u32;
+                if rest != 0 {
+                    let last = _mm256_maskload_ps(row.add(8 * whole), tail);
+                    beyond |= _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(last, f)) as u32 & keep;
+                }
+                if beyond != 0 {
                     return false;
                 }
                 row = row.add(stride);
@@ -229,7 +284,19 @@ mod tests {
         assert_eq!(depth_floor(&tri), 0.0);
     }
 
-    /// The SSE2 test is the one-by-one test, on windows of every even width and height with
+    /// [`at_most`]'s answer in each instruction set this CPU has: SSE2 on any x86-64, AVX2
+    /// where [`Isa::detect`] finds it, else the one-by-one test.
+    fn each_isa(depth: &[f32], start: usize, stride: usize, window: [usize; 2], floor: f32) -> Vec<bool> {
+        let mut got = vec![imp::at_most(depth, start, stride, window, floor)];
+        #[cfg(target_arch = "x86_64")]
+        if Isa::detect().avx2() {
+            // SAFETY: the CPU has AVX2 (`Isa::detect`).
+            got.push(unsafe { avx2::at_most(depth, start, stride, window, floor) });
+        }
+        got
+    }
+
+    /// The SIMD tests are the one-by-one test, on windows of every even width and height with
     /// depths at, just above and below the floor, zeros of both signs and +∞.
     #[test]
     fn at_most_is_the_depth_by_depth_test() {
@@ -252,14 +319,50 @@ mod tests {
             let (n, rows) = (2 * (1 + rng.bits() as usize % 12), 1 + rng.bits() as usize % 6);
             let start = (rng.bits() as usize % (stride - n + 1)) + stride * (rng.bits() as usize % (7 - rows));
             let floor = pick[case % pick.len()];
-            let a = imp::at_most(&depth, start, stride, [n, rows], floor);
-            assert_eq!(
-                a,
-                portable::at_most(&depth, start, stride, [n, rows], floor),
-                "case {case}"
-            );
-            both[a as usize] += 1;
+            let want = portable::at_most(&depth, start, stride, [n, rows], floor);
+            for got in each_isa(&depth, start, stride, [n, rows], floor) {
+                assert_eq!(got, want, "case {case}");
+            }
+            both[want as usize] += 1;
         }
         assert!(both[0] > 1000 && both[1] > 1000, "{both:?}");
+    }
+
+    /// Windows whose answer turns on one or two depths just beyond the floor, all others at
+    /// or below it: placed anywhere in the buffer, or in the window's last column, or in the
+    /// columns just outside it on either side. A lane read past the window's width (AVX2's
+    /// masked tail, SSE2's last pair) or one left out of it changes the answer.
+    #[test]
+    fn one_depth_beyond_the_floor_decides() {
+        let mut rng = XorShift32(0x0cc1_5e7d);
+        let (stride, rows_max) = (40, 6);
+        let mut both = [0; 2];
+        for case in 0..20_000 {
+            let floor = [0.0f32, 0.5, 1.0][case % 3];
+            let mut depth: Vec<f32> = (0..stride * rows_max)
+                .map(|_| if rng.bits() % 2 == 0 { floor } else { floor * 0.5 })
+                .collect();
+            let (n, rows) = (2 * (1 + rng.bits() as usize % 16), 1 + rng.bits() as usize % rows_max);
+            let column = rng.bits() as usize % (stride - n + 1);
+            let start = column + stride * (rng.bits() as usize % (rows_max + 1 - rows));
+            for _ in 0..rng.bits() % 3 {
+                let row = start + stride * (rng.bits() as usize % rows);
+                let at = match rng.bits() % 4 {
+                    0 => rng.bits() as usize % depth.len(),
+                    1 => row + n - 1,
+                    2 => row + n,
+                    _ => row.wrapping_sub(1),
+                };
+                if let Some(d) = depth.get_mut(at) {
+                    *d = floor.next_up();
+                }
+            }
+            let want = portable::at_most(&depth, start, stride, [n, rows], floor);
+            for got in each_isa(&depth, start, stride, [n, rows], floor) {
+                assert_eq!(got, want, "case {case}: {n} x {rows} at {start}");
+            }
+            both[want as usize] += 1;
+        }
+        assert!(both[0] > 5000 && both[1] > 5000, "{both:?}");
     }
 }

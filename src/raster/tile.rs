@@ -226,7 +226,7 @@ fn render_tile<S: Shader>(
             let tri = &b.tris[i as usize];
             let bounds = walk_bounds(tri, rect);
             // A triangle behind everything in its bounds would write nothing.
-            if S::DEPTH_TEST && occlude::hidden(tri, sink.target, bounds) {
+            if S::DEPTH_TEST && occlude::hidden(shader.isa(), tri, sink.target, bounds) {
                 continue;
             }
             sink.vary = b.vary_of(i as usize);
@@ -301,7 +301,7 @@ fn visibility<'a>(
             prefetch(b, list, j);
             let tri = &b.tris[i as usize];
             let bounds = walk_bounds(tri, rect);
-            if occlude::hidden(tri, target, bounds) {
+            if occlude::hidden(isa, tri, target, bounds) {
                 continue;
             }
             // Below `NARROW`: the tile has fewer triangles (`render_tile`).
