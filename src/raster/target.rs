@@ -148,7 +148,12 @@ fn resolve_row_srgb<S: Shader>(shader: &S, src: &mut [Vec3], unwritten: Option<(
             fill = cleared(&depth[run * RUN..run * RUN + flat.len() / 3]);
             // Most of a frame is background, in long runs: no need to encode those.
             if fill == u32::MAX >> (32 - flat.len() / 3) {
-                dst.copy_from_slice(&clear.run[..dst.len()]);
+                // A whole run is a copy of known length, three 16-byte moves, where a length
+                // known only at run time is a call of `memcpy`.
+                match <&mut [u8; 3 * RUN]>::try_from(&mut *dst) {
+                    Ok(whole) => *whole = clear.run,
+                    Err(_) => dst.copy_from_slice(&clear.run[..dst.len()]),
+                }
                 continue;
             }
         }
