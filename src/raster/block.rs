@@ -325,7 +325,8 @@ mod avx2 {
         }
     }
 
-    /// [`super::visible`] in AVX2.
+    /// [`super::visible`] in AVX2; inlined into the visibility pass's AVX2 loop.
+    #[inline]
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
     pub fn visible(
         tri: &Triangle,
@@ -459,7 +460,8 @@ mod avx2 {
         }
     }
 
-    /// [`super::colors`] in AVX2.
+    /// [`super::colors`] in AVX2; inlined into the forward path's AVX2 loop.
+    #[inline]
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
     pub fn colors<P: Paint>(
         tri: &Triangle,

@@ -143,7 +143,8 @@ mod avx2 {
         _mm256_or_ps, _mm256_set1_epi32, _mm256_set1_ps, _mm256_setr_epi32, _mm256_setzero_ps,
     };
 
-    /// [`super::imp::at_most`] in AVX2.
+    /// [`super::imp::at_most`] in AVX2; inlined into the AVX2 visibility pass.
+    #[inline]
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
     pub fn at_most(depth: &[f32], start: usize, stride: usize, [n, rows]: [usize; 2], floor: f32) -> bool {
         assert!(rows >= 1 && start + (rows - 1) * stride + n <= depth.len());

@@ -221,26 +221,56 @@ fn render_tile<S: Shader>(
         vary: &[],
         shaded: 0,
     };
+    // With AVX2 the blocks' loop is compiled in it, so that each triangle's occlusion test
+    // and block walk are inlined into it rather than called (as in `visibility`).
+    #[cfg(target_arch = "x86_64")]
+    if blocks && shader.isa().avx2() {
+        // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
+        unsafe { forward_avx2(batches, t, rect, &mut sink, blocks) };
+        return sink.shaded;
+    }
+    forward(batches, t, rect, &mut sink, blocks);
+    sink.shaded
+}
+
+/// The forward path's triangle loop over tile `t`'s lists, in the instruction set of its
+/// caller: each triangle skipped if hidden, else walked in colour blocks (`blocks`, where
+/// they can run) or in quads.
+#[inline(always)]
+fn forward<'a, S: Shader>(batches: &'a [Batch], t: usize, rect: TileRect, sink: &mut Forward<'a, '_, S>, blocks: bool) {
+    let isa = sink.shader.isa();
     for b in batches {
         for &i in &b.bins.lists[t] {
             let tri = &b.tris[i as usize];
             let bounds = walk_bounds(tri, rect);
             // A triangle behind everything in its bounds would write nothing.
-            if S::DEPTH_TEST && occlude::hidden(shader.isa(), tri, sink.target, bounds) {
+            if S::DEPTH_TEST && occlude::hidden(isa, tri, sink.target, bounds) {
                 continue;
             }
             sink.vary = b.vary_of(i as usize);
             if blocks {
                 let from = (sink.vary, S::INTERPOLATED);
-                if let Some(n) = block::colors(shader.isa(), tri, rect, bounds, sink.target, S::COLOR, from) {
+                if let Some(n) = block::colors(isa, tri, rect, bounds, sink.target, S::COLOR, from) {
                     sink.shaded += n;
                     continue;
                 }
             }
-            walk(tri, rect, bounds, &mut sink);
+            walk(tri, rect, bounds, sink);
         }
     }
-    sink.shaded
+}
+
+/// [`forward`] in AVX2, for the shaders whose colours the blocks write.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+fn forward_avx2<'a, S: Shader>(
+    batches: &'a [Batch],
+    t: usize,
+    rect: TileRect,
+    sink: &mut Forward<'a, '_, S>,
+    blocks: bool,
+) {
+    forward(batches, t, rect, sink, blocks);
 }
 
 /// What a tile does with each quad of a triangle that covers a pixel.
@@ -286,7 +316,44 @@ impl Quads for Visible<'_, '_> {
 /// The visibility pass: the forward path's LESS depth test, recording which triangle passed
 /// last at each pixel instead of shading it. Walks in 4×2 blocks where they can run
 /// ([`block`]: with AVX2), in quads otherwise: the same depths and ids either way.
+///
+/// With AVX2 the whole loop is compiled in it ([`visibility_avx2`]), so that each
+/// triangle's occlusion test and block walk are inlined into it rather than called.
 fn visibility<'a>(
+    isa: Isa,
+    batches: &'a [Batch],
+    t: usize,
+    rect: TileRect,
+    target: &mut Target<'_>,
+    ids: &mut [u32],
+    drawn: &mut Vec<Drawn<'a>>,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if isa.avx2() {
+        // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
+        return unsafe { visibility_avx2(isa, batches, t, rect, target, ids, drawn) };
+    }
+    visibility_with(isa, batches, t, rect, target, ids, drawn);
+}
+
+/// [`visibility`] in AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+fn visibility_avx2<'a>(
+    isa: Isa,
+    batches: &'a [Batch],
+    t: usize,
+    rect: TileRect,
+    target: &mut Target<'_>,
+    ids: &mut [u32],
+    drawn: &mut Vec<Drawn<'a>>,
+) {
+    visibility_with(isa, batches, t, rect, target, ids, drawn);
+}
+
+/// [`visibility`]'s loop, in the instruction set of its caller.
+#[inline(always)]
+fn visibility_with<'a>(
     isa: Isa,
     batches: &'a [Batch],
     t: usize,
