@@ -132,8 +132,8 @@ mod imp {
     }
 }
 
-/// [`imp::at_most`] eight depths an instruction: a row of a walk up to 8 wide (most of the
-/// bench scene's) is one masked load, one compare and one `movmskps`, where SSE2 takes a loop
+/// [`imp::at_most`] eight depths an instruction: a row of a walk up to 8 wide is one masked
+/// load, one compare and one `movmskps`, where SSE2 takes a loop
 /// of four-wide loads and a pair. The lanes past `n` are masked off in the load, which reads
 /// nothing there, and in the compare's bits.
 #[cfg(target_arch = "x86_64")]
