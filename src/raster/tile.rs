@@ -396,6 +396,38 @@ fn shade_visible<S: Shader>(
     target: &mut Target<'_>,
     ids: &[u32],
 ) -> u64 {
+    // With AVX2 the scan is compiled in it: its bit counts and loops take `popcnt`, `tzcnt`
+    // and `blsr`, where the baseline has a bit-twiddled count and `bsf`.
+    #[cfg(target_arch = "x86_64")]
+    if shader.isa().avx2() {
+        // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
+        return unsafe { shade_visible_avx2(shader, drawn, rect, target, ids) };
+    }
+    shade_visible_with(shader, drawn, rect, target, ids)
+}
+
+/// [`shade_visible`] in AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+fn shade_visible_avx2<S: Shader>(
+    shader: &S,
+    drawn: &[Drawn<'_>],
+    rect: TileRect,
+    target: &mut Target<'_>,
+    ids: &[u32],
+) -> u64 {
+    shade_visible_with(shader, drawn, rect, target, ids)
+}
+
+/// [`shade_visible`]'s scan and batches, in the instruction set of its caller.
+#[inline(always)]
+fn shade_visible_with<S: Shader>(
+    shader: &S,
+    drawn: &[Drawn<'_>],
+    rect: TileRect,
+    target: &mut Target<'_>,
+    ids: &[u32],
+) -> u64 {
     // No triangle walked, no pixel written.
     let Some(&none) = drawn.first() else {
         return 0;
