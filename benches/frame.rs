@@ -15,7 +15,7 @@ use woven::mesh::Mesh;
 use woven::raster::fragment::Quad;
 use woven::raster::tile::BATCH;
 use woven::raster::{self, ClipVertex, Fragment, MAX_VARYINGS, Pixels, RasterConfig, Shader};
-use woven::render::{RenderOptions, run};
+use woven::render::{RenderOptions, run, run_with};
 use woven::scene::Scene;
 use woven::shade::Uniforms;
 use woven::shade::blinn_phong::{Gouraud, Phong};
@@ -43,8 +43,17 @@ fn frame<S: Shader<Vertex = woven::mesh::Vertex>>(
     cfg: &RasterConfig,
 ) {
     let opts = RenderOptions::default();
+    // One pipeline for every iteration, its image handed back, as `woven bench` keeps its
+    // own: a new one per frame made the first frame's growth of every list and buffer
+    // (`realloc`, `memmove`: 6–10 M instructions of a frame) part of each.
+    let mut pipeline = raster::Pipeline::default();
     c.bench_function(name, |b| {
-        b.iter(|| black_box(run(shader, mesh, cfg, &opts).stats.pixels_shaded))
+        b.iter(|| {
+            let r = run_with(&mut pipeline, shader, mesh, cfg, &opts);
+            let shaded = r.stats.pixels_shaded;
+            pipeline.recycle(r.image);
+            black_box(shaded)
+        })
     });
 }
 
