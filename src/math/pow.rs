@@ -53,9 +53,8 @@ pub fn pow_lanes<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
 
 /// [`pow_lanes_inline`] over `N` lanes taken 16 at a time where `N` is a multiple of 16 (any
 /// other `N` in one call): the same bits lane for lane, since no lane's arithmetic reads
-/// another's. For the
-/// shaders' 32-lane batches: with AVX2 a 32-lane value is four registers, and pow's thirty
-/// live values spilled to the stack; at 16 half as many do.
+/// another's. For the shaders' 32-lane batches: with AVX2 a 32-lane value is four registers,
+/// and pow's thirty live values spilled to the stack; at 16 half as many do.
 #[inline(always)]
 pub fn pow_lanes_by16<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
     if N % 16 != 0 {

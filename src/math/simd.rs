@@ -160,7 +160,8 @@ mod tests {
         // lit fabric lanes and their lights, the model's points, Phong's fragments, Gouraud's
         // vertices, Blinn–Phong's lights, the sRGB encoder, the visibility pass's blocks and
         // the forward path's colour blocks, the shading pass's gather, the triangle setup's
-        // groups of eight, the occlusion test, the visibility pass's and the forward blocks' loops, the shading pass's scan.
+        // groups of eight, the occlusion test, the visibility pass's and the forward blocks'
+        // loops, the shading pass's scan.
         assert_eq!(copies, 15);
     }
 

@@ -70,7 +70,8 @@ pub fn depth_floor(tri: &Triangle) -> f32 {
 /// (`x0` even, both inside the target's window) is at most `floor`; the answer comes as soon as
 /// a row holds a depth beyond it, which for a visible triangle is usually the first.
 ///
-/// Each row is read four depths at a time and then two (rows are padded so that both fit).
+/// Each row is read four depths at a time and then two (rows are padded so that both fit);
+/// with AVX2, eight at a time and a masked tail.
 /// The depths are never NaN, so `>` decides.
 #[inline(always)]
 pub fn at_most(isa: Isa, target: &Target<'_>, [x0, y0, x1, y1]: [i32; 4], floor: f32) -> bool {

@@ -226,7 +226,7 @@ fn render_tile<S: Shader>(
     #[cfg(target_arch = "x86_64")]
     if blocks && shader.isa().avx2() {
         // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
-        unsafe { forward_avx2(batches, t, rect, &mut sink, blocks) };
+        unsafe { forward_avx2(batches, t, rect, &mut sink) };
         return sink.shaded;
     }
     forward(batches, t, rect, &mut sink, blocks);
@@ -260,17 +260,12 @@ fn forward<'a, S: Shader>(batches: &'a [Batch], t: usize, rect: TileRect, sink: 
     }
 }
 
-/// [`forward`] in AVX2, for the shaders whose colours the blocks write.
+/// [`forward`] in AVX2, for the shaders whose colours the blocks write (the only ones it is
+/// called for, so always with `blocks`).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-fn forward_avx2<'a, S: Shader>(
-    batches: &'a [Batch],
-    t: usize,
-    rect: TileRect,
-    sink: &mut Forward<'a, '_, S>,
-    blocks: bool,
-) {
-    forward(batches, t, rect, sink, blocks);
+fn forward_avx2<'a, S: Shader>(batches: &'a [Batch], t: usize, rect: TileRect, sink: &mut Forward<'a, '_, S>) {
+    forward(batches, t, rect, sink, true);
 }
 
 /// What a tile does with each quad of a triangle that covers a pixel.
