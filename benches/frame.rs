@@ -346,7 +346,8 @@ fn front_end(c: &mut Criterion) {
 }
 
 /// `pow` over 16k shading-like inputs (bases in [½, 1), exponents 1–128): libm's `powf`, the
-/// same bits from `math::pow` (one lane) and from `pow_lanes` over 4 and 8 lanes.
+/// same bits from `math::pow` (one lane) and from `pow_lanes` over 4 and 8 lanes; then over
+/// 16 lanes, aniso's lobe exponent on bases with normal powers and on bases with subnormal ones.
 fn pow(c: &mut Criterion) {
     use woven::math::pow::pow_lanes;
     let x: Vec<f32> = (0..16384).map(|i| 0.5 + (i as f32 * 0.618_034).fract() * 0.5).collect();
@@ -371,6 +372,19 @@ fn pow(c: &mut Criterion) {
     }
     c.bench_function("pow16k/lanes4", |b| b.iter(|| lanes::<4>(&x, &y)));
     c.bench_function("pow16k/lanes8", |b| b.iter(|| lanes::<8>(&x, &y)));
+    // aniso's lobe: bases whose 100th power is normal, and bases whose 100th power is
+    // subnormal or underflows from just below 2^−149, where libm's last step multiplies into
+    // the subnormal range. A core that takes a microcode assist for such products (the Intel
+    // Xeon of `docs/speed.md`'s twentieth pass) runs the second ~2.4× slower.
+    let normal: Vec<f32> = (0..16384)
+        .map(|i| 0.45 + (i as f32 * 0.618_034).fract() * 0.5)
+        .collect();
+    let tiny: Vec<f32> = (0..16384)
+        .map(|i| 0.30 + (i as f32 * 0.618_034).fract() * 0.12)
+        .collect();
+    let hundred = vec![100.0f32; 16384];
+    c.bench_function("pow16k/lanes16/normal", |b| b.iter(|| lanes::<16>(&normal, &hundred)));
+    c.bench_function("pow16k/lanes16/subnormal", |b| b.iter(|| lanes::<16>(&tiny, &hundred)));
 }
 
 /// The sRGB encoder over the linear colours of the fabric frame of the bench scene (each
