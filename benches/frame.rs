@@ -350,7 +350,13 @@ fn front_end(c: &mut Criterion) {
 /// 16 lanes, aniso's lobe exponent on bases with normal powers and on bases with subnormal ones.
 fn pow(c: &mut Criterion) {
     use woven::math::pow::pow_lanes;
-    let x: Vec<f32> = (0..16384).map(|i| 0.5 + (i as f32 * 0.618_034).fract() * 0.5).collect();
+    // 16k values spread over `[lo, lo + width)` by the golden ratio's fractions.
+    let spread = |lo: f32, width: f32| -> Vec<f32> {
+        (0..16384)
+            .map(|i| lo + (i as f32 * 0.618_034).fract() * width)
+            .collect()
+    };
+    let x = spread(0.5, 0.5);
     let y: Vec<f32> = (0..16384)
         .map(|i| 1.0 + (i as f32 * 0.414_213_56).fract() * 127.0)
         .collect();
@@ -376,12 +382,7 @@ fn pow(c: &mut Criterion) {
     // subnormal or underflows from just below 2^−149, where libm's last step multiplies into
     // the subnormal range. A core that takes a microcode assist for such products (the Intel
     // Xeon of `docs/speed.md`'s twentieth pass) runs the second ~2.4× slower.
-    let normal: Vec<f32> = (0..16384)
-        .map(|i| 0.45 + (i as f32 * 0.618_034).fract() * 0.5)
-        .collect();
-    let tiny: Vec<f32> = (0..16384)
-        .map(|i| 0.30 + (i as f32 * 0.618_034).fract() * 0.12)
-        .collect();
+    let (normal, tiny) = (spread(0.45, 0.5), spread(0.30, 0.12));
     let hundred = vec![100.0f32; 16384];
     c.bench_function("pow16k/lanes16/normal", |b| b.iter(|| lanes::<16>(&normal, &hundred)));
     c.bench_function("pow16k/lanes16/subnormal", |b| b.iter(|| lanes::<16>(&tiny, &hundred)));
