@@ -184,6 +184,11 @@ impl Model {
         full: bool,
     ) -> Points<N> {
         #[cfg(target_arch = "x86_64")]
+        if isa.avx512() {
+            // SAFETY: an `Isa` says AVX-512 only where the CPU has it (`math::simd`).
+            return unsafe { self.points_avx512(u, v, cells, full) };
+        }
+        #[cfg(target_arch = "x86_64")]
         if isa.avx2() {
             // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
             return unsafe { self.points_avx2(u, v, cells, full) };
@@ -201,6 +206,13 @@ impl Model {
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
     #[inline(never)]
     fn points_avx2<const N: usize>(&self, u: [f32; N], v: [f32; N], cells: [f32; N], full: bool) -> Points<N> {
+        self.points(u, v, cells, full)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+    #[inline(never)]
+    fn points_avx512<const N: usize>(&self, u: [f32; N], v: [f32; N], cells: [f32; N], full: bool) -> Points<N> {
         self.points(u, v, cells, full)
     }
 

@@ -24,16 +24,33 @@
 //! conversions mean what the language says. `tests/golden.rs` renders every golden in each set
 //! this machine has, and the fabric shader's lane tests run in each.
 //!
-//! Not here, measured on this project's Zen 4: AVX-512 (slower than AVX2 there, which splits
-//! 512-bit operations in two; on an Intel Xeon with full-width units, the shading copies
-//! compiled with it made phong 25% slower and left aniso and fabric within the noise), an
-//! AVX2 copy of the rasterizer's whole tile stage (no faster; its integer edge steps and
-//! scattered depth tests are not wider for it), and the forward tiles' walk in the visibility
-//! pass's AVX2 blocks (slower: Gouraud +0.9 ms a frame).
+//! AVX-512 (`--simd avx512`) is a third set, for the fabric modes' copies: the lit lanes,
+//! their terms per light and the model's points, and the shading pass's scan and gather that
+//! feed them. Their 32-lane batches are two 512-bit registers a value where AVX2 takes four,
+//! with 32 registers where AVX2 has 16, and mask registers for the selects. It is the same
+//! IEEE 754 arithmetic again; its features imply FMA, which changes nothing where no source
+//! says `mul_add`. Every other copy, Phong's and Gouraud's batches among them, stays AVX2 in
+//! it. `auto` picks it only on a core
+//! whose 512-bit units are full width and that measured faster with it (AMD family 1Ah,
+//! Zen 5: `woven bench`, aniso −14%, fabric −19%); elsewhere it measured no faster:
+//! - on this project's Zen 4 it was slower than AVX2 (Zen 4 splits 512-bit operations in
+//!   two);
+//! - on an Intel Xeon with full-width units, aniso and fabric were within the noise;
+//! - on both, and on the Zen 5, Phong's batch compiled with it was slower (13–25%): LLVM
+//!   turns its normalisations into scalar divisions and roots there. So Phong and Gouraud
+//!   keep AVX2 in every set.
+//!
+//! Not here either: an AVX2 copy of the rasterizer's whole tile stage (no faster; its integer
+//! edge steps and scattered depth tests are not wider for it), and the forward tiles' walk in
+//! the visibility pass's AVX2 blocks (slower: Gouraud +0.9 ms a frame).
 
 /// The target features of every AVX2 copy: x86-64-v3 without FMA. `#[target_feature]` takes
 /// only a literal, so each copy spells this out; a test holds them to it.
 pub const AVX2_FEATURES: &str = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2";
+
+/// The target features of every AVX-512 copy: AVX-512 F, BW, DQ and VL over
+/// [`AVX2_FEATURES`] (x86-64-v4; F implies FMA, which no source line asks for).
+pub const AVX512_FEATURES: &str = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2";
 
 /// An instruction set to ask for.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
@@ -43,6 +60,8 @@ pub enum Simd {
     Auto,
     /// AVX2 with BMI1/2, LZCNT and POPCNT: x86-64-v3 without FMA.
     Avx2,
+    /// AVX-512 (F, BW, DQ, VL) in the fabric modes' shading, AVX2 elsewhere.
+    Avx512,
     /// The build's own target: SSE2 on x86-64.
     Baseline,
 }
@@ -51,16 +70,19 @@ impl Simd {
     /// The set this choice runs in on this CPU, or why it cannot run.
     pub fn resolve(self) -> Result<Isa, String> {
         match self {
+            Simd::Auto if has_avx512() && full_width_512() => Ok(Isa(Kind::Avx512)),
             Simd::Auto if has_avx2() => Ok(Isa(Kind::Avx2)),
             Simd::Auto | Simd::Baseline => Ok(Isa::BASELINE),
             Simd::Avx2 if has_avx2() => Ok(Isa(Kind::Avx2)),
             Simd::Avx2 => Err("AVX2 (with BMI1, BMI2, LZCNT and POPCNT) is not available on this CPU".into()),
+            Simd::Avx512 if has_avx512() => Ok(Isa(Kind::Avx512)),
+            Simd::Avx512 => Err("AVX-512 (F, BW, DQ and VL, with AVX2) is not available on this CPU".into()),
         }
     }
 
     /// Every set this CPU can run, baseline first: what the determinism tests go through.
     pub fn available() -> Vec<Simd> {
-        [Simd::Baseline, Simd::Avx2]
+        [Simd::Baseline, Simd::Avx2, Simd::Avx512]
             .into_iter()
             .filter(|s| s.resolve().is_ok())
             .collect()
@@ -71,6 +93,7 @@ impl Simd {
         match self {
             Simd::Auto => "auto",
             Simd::Avx2 => "avx2",
+            Simd::Avx512 => "avx512",
             Simd::Baseline => "baseline",
         }
     }
@@ -85,6 +108,7 @@ pub struct Isa(Kind);
 enum Kind {
     Baseline,
     Avx2,
+    Avx512,
 }
 
 impl Isa {
@@ -96,10 +120,18 @@ impl Isa {
         Simd::Auto.resolve().unwrap_or(Isa::BASELINE)
     }
 
-    /// Whether this CPU has AVX2 (and its companions), as the AVX2 copies require.
+    /// Whether the AVX2 copies run: this CPU has AVX2 (and its companions), as they require.
+    /// True in the AVX-512 set too, for the copies it has no AVX-512 version of.
     #[inline(always)]
     pub fn avx2(self) -> bool {
-        self.0 == Kind::Avx2
+        matches!(self.0, Kind::Avx2 | Kind::Avx512)
+    }
+
+    /// Whether the AVX-512 copies run (the fabric modes' shading): this CPU has
+    /// [`AVX512_FEATURES`].
+    #[inline(always)]
+    pub fn avx512(self) -> bool {
+        self.0 == Kind::Avx512
     }
 
     /// The name `--simd` takes for it.
@@ -107,6 +139,7 @@ impl Isa {
         match self.0 {
             Kind::Baseline => "baseline",
             Kind::Avx2 => "avx2",
+            Kind::Avx512 => "avx512",
         }
     }
 }
@@ -126,8 +159,41 @@ fn has_avx2() -> bool {
         && std::arch::is_x86_feature_detected!("popcnt")
 }
 
+#[cfg(target_arch = "x86_64")]
+fn has_avx512() -> bool {
+    has_avx2()
+        && std::arch::is_x86_feature_detected!("avx512f")
+        && std::arch::is_x86_feature_detected!("avx512bw")
+        && std::arch::is_x86_feature_detected!("avx512dq")
+        && std::arch::is_x86_feature_detected!("avx512vl")
+}
+
+/// Whether this is a core on which `auto` measured AVX-512 faster (see the module's doc):
+/// AMD family 1Ah (Zen 5) and later, whose 512-bit units are full width. The feature bits
+/// cannot tell: Zen 4 has the same ones and splits each 512-bit operation in two.
+#[cfg(target_arch = "x86_64")]
+fn full_width_512() -> bool {
+    use std::arch::x86_64::__cpuid;
+    let vendor = __cpuid(0);
+    let amd = (vendor.ebx, vendor.edx, vendor.ecx) == (0x6874_7541, 0x6974_6e65, 0x444d_4163);
+    let sig = __cpuid(1).eax;
+    let base = (sig >> 8) & 0xf;
+    let family = if base == 0xf { base + ((sig >> 20) & 0xff) } else { base };
+    amd && family >= 0x1a
+}
+
 #[cfg(not(target_arch = "x86_64"))]
 fn has_avx2() -> bool {
+    false
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+fn has_avx512() -> bool {
+    false
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+fn full_width_512() -> bool {
     false
 }
 
@@ -135,11 +201,12 @@ fn has_avx2() -> bool {
 mod tests {
     use super::*;
 
-    /// Every copy enables exactly [`AVX2_FEATURES`] (FMA above all would change the bits).
+    /// Every copy enables exactly [`AVX2_FEATURES`] or [`AVX512_FEATURES`] (FMA would not
+    /// change the bits without a `mul_add`, but nothing else may come in unmeasured).
     #[test]
-    fn every_avx2_copy_enables_the_same_features() {
+    fn every_copy_enables_one_of_the_two_sets() {
         let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-        let mut copies = 0;
+        let (mut avx2, mut avx512) = (0, 0);
         let mut stack = vec![src];
         while let Some(dir) = stack.pop() {
             for entry in std::fs::read_dir(&dir).unwrap() {
@@ -150,31 +217,46 @@ mod tests {
                     let text = std::fs::read_to_string(&path).unwrap();
                     for (at, _) in text.match_indices("#[target_feature(enable = \"") {
                         let rest = &text[at + 27..];
-                        let features = &rest[..rest.find('"').unwrap()];
-                        assert_eq!(features, AVX2_FEATURES, "{}", path.display());
-                        copies += 1;
+                        match &rest[..rest.find('"').unwrap()] {
+                            AVX2_FEATURES => avx2 += 1,
+                            AVX512_FEATURES => avx512 += 1,
+                            other => panic!("{}: a copy enables {other}", path.display()),
+                        }
                     }
                 }
             }
         }
-        // lit fabric lanes and their lights, the model's points, Phong's fragments, Gouraud's
-        // vertices, Blinn–Phong's lights, the sRGB encoder, the visibility pass's blocks and
-        // the forward path's colour blocks, the shading pass's gather, the triangle setup's
-        // groups of eight, the occlusion test, the visibility pass's and the forward blocks'
-        // loops, the shading pass's scan.
-        assert_eq!(copies, 15);
+        // AVX2: lit fabric lanes and their lights, the model's points, Phong's fragments,
+        // Gouraud's vertices, Blinn–Phong's lights, the sRGB encoder, the visibility pass's
+        // blocks and the forward path's colour blocks, the shading pass's gather, the triangle
+        // setup's groups of eight, the occlusion test, the visibility pass's and the forward
+        // blocks' loops, the shading pass's scan. AVX-512: the first three, the gather and
+        // the scan.
+        assert_eq!((avx2, avx512), (15, 5));
     }
 
     #[test]
-    fn auto_resolves_to_the_best_available() {
+    fn auto_resolves_to_the_measured_best() {
         let all = Simd::available();
         assert_eq!(all[0], Simd::Baseline);
-        assert_eq!(Simd::Auto.resolve(), all.last().unwrap().resolve());
+        let best = if all.contains(&Simd::Avx512) && full_width_512() {
+            Simd::Avx512
+        } else if all.contains(&Simd::Avx2) {
+            Simd::Avx2
+        } else {
+            Simd::Baseline
+        };
+        assert_eq!(Simd::Auto.resolve(), best.resolve());
         assert_eq!(Simd::Baseline.resolve(), Ok(Isa::BASELINE));
         assert_eq!(Isa::detect(), Simd::Auto.resolve().unwrap());
         match Simd::Avx2.resolve() {
-            Ok(isa) => assert!(isa.avx2() && all.contains(&Simd::Avx2) && isa.name() == "avx2"),
+            Ok(isa) => assert!(isa.avx2() && !isa.avx512() && all.contains(&Simd::Avx2) && isa.name() == "avx2"),
             Err(e) => assert!(e.contains("not available") && all.len() == 1, "{e}"),
+        }
+        match Simd::Avx512.resolve() {
+            // The AVX-512 set runs the AVX2 copies where it has none of its own.
+            Ok(isa) => assert!(isa.avx2() && isa.avx512() && all.contains(&Simd::Avx512) && isa.name() == "avx512"),
+            Err(e) => assert!(e.contains("not available") && !all.contains(&Simd::Avx512), "{e}"),
         }
     }
 }

@@ -86,6 +86,12 @@ pub fn fill<S: Shader, const N: usize>(isa: Isa, src: &Sources<'_, N>, n: usize,
     assert!((1..=N).contains(&n), "a batch of 1..={N} pixels");
     assert!(src.len >= 3 * S::INTERPOLATED, "a triangle's varyings are cut short");
     #[cfg(target_arch = "x86_64")]
+    if isa.avx512() && N % 8 == 0 {
+        // SAFETY: an `Isa` says AVX-512 only where the CPU has it (`math::simd`).
+        unsafe { avx2::fill_avx512::<S, N>(src, n, p) };
+        return;
+    }
+    #[cfg(target_arch = "x86_64")]
     if isa.avx2() && N % 8 == 0 {
         // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
         unsafe { avx2::fill::<S, N>(src, n, p) };
@@ -159,6 +165,18 @@ mod avx2 {
     /// SAFETY: `src.len` must be at least `3 · S::INTERPOLATED` (`super::fill` asserts it).
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
     pub unsafe fn fill<S: Shader, const N: usize>(src: &Sources<'_, N>, n: usize, p: &mut Pixels<N>) {
+        const { assert!(N % 8 == 0) };
+        for g in (0..n).step_by(8) {
+            // SAFETY: the caller's promise.
+            unsafe { eight::<S, N>(src, n, g, p) };
+        }
+    }
+
+    /// [`fill`] compiled with AVX-512's 32 vector registers.
+    ///
+    /// SAFETY: `src.len` must be at least `3 · S::INTERPOLATED` (`super::fill` asserts it).
+    #[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+    pub unsafe fn fill_avx512<S: Shader, const N: usize>(src: &Sources<'_, N>, n: usize, p: &mut Pixels<N>) {
         const { assert!(N % 8 == 0) };
         for g in (0..n).step_by(8) {
             // SAFETY: the caller's promise.

@@ -394,10 +394,28 @@ fn shade_visible<S: Shader>(
     // With AVX2 the scan is compiled in it: its bit counts and loops take `popcnt`, `tzcnt`
     // and `blsr`, where the baseline has a bit-twiddled count and `bsf`.
     #[cfg(target_arch = "x86_64")]
+    if shader.isa().avx512() {
+        // SAFETY: an `Isa` says AVX-512 only where the CPU has it (`math::simd`).
+        return unsafe { shade_visible_avx512(shader, drawn, rect, target, ids) };
+    }
+    #[cfg(target_arch = "x86_64")]
     if shader.isa().avx2() {
         // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
         return unsafe { shade_visible_avx2(shader, drawn, rect, target, ids) };
     }
+    shade_visible_with(shader, drawn, rect, target, ids)
+}
+
+/// [`shade_visible`] in AVX-512.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+fn shade_visible_avx512<S: Shader>(
+    shader: &S,
+    drawn: &[Drawn<'_>],
+    rect: TileRect,
+    target: &mut Target<'_>,
+    ids: &[u32],
+) -> u64 {
     shade_visible_with(shader, drawn, rect, target, ids)
 }
 

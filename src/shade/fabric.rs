@@ -148,6 +148,11 @@ impl<const LOOK: u8> FabricShader<LOOK> {
     #[inline(always)]
     fn lit_lanes<const L: usize>(&self, inputs: impl FnOnce() -> Inputs<L>, mask: u32) -> [Vec3; L] {
         #[cfg(target_arch = "x86_64")]
+        if self.u.isa.avx512() {
+            // SAFETY: an `Isa` says AVX-512 only where the CPU has it (`math::simd`).
+            return unsafe { self.lit_lanes_avx512(inputs, mask) };
+        }
+        #[cfg(target_arch = "x86_64")]
         if self.u.isa.avx2() {
             // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
             return unsafe { self.lit_lanes_avx2(inputs, mask) };
@@ -159,6 +164,13 @@ impl<const LOOK: u8> FabricShader<LOOK> {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
     fn lit_lanes_avx2<const L: usize>(&self, inputs: impl FnOnce() -> Inputs<L>, mask: u32) -> [Vec3; L] {
+        self.lit_lanes_in(inputs(), mask)
+    }
+
+    /// [`Self::lit_lanes`] compiled for AVX-512 (`math::simd`: x86-64-v4).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+    fn lit_lanes_avx512<const L: usize>(&self, inputs: impl FnOnce() -> Inputs<L>, mask: u32) -> [Vec3; L] {
         self.lit_lanes_in(inputs(), mask)
     }
 
@@ -216,6 +228,11 @@ impl<const LOOK: u8> FabricShader<LOOK> {
     #[inline(always)]
     fn light_in<const L: usize>(&self, l: &LightU, pt: &Points<L>, at: &Surface<L>, c: &mut V3<L>) {
         #[cfg(target_arch = "x86_64")]
+        if self.u.isa.avx512() {
+            // SAFETY: an `Isa` says AVX-512 only where the CPU has it (`math::simd`).
+            return unsafe { self.light_avx512(l, pt, at, c) };
+        }
+        #[cfg(target_arch = "x86_64")]
         if self.u.isa.avx2() {
             // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
             return unsafe { self.light_avx2(l, pt, at, c) };
@@ -232,6 +249,13 @@ impl<const LOOK: u8> FabricShader<LOOK> {
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
     #[inline(never)]
     fn light_avx2<const L: usize>(&self, l: &LightU, pt: &Points<L>, at: &Surface<L>, c: &mut V3<L>) {
+        self.light(l, pt, at, c)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+    #[inline(never)]
+    fn light_avx512<const L: usize>(&self, l: &LightU, pt: &Points<L>, at: &Surface<L>, c: &mut V3<L>) {
         self.light(l, pt, at, c)
     }
 
