@@ -1,9 +1,9 @@
-//! Criterion benches: whole frames per mode (in AVX2 where the CPU has it, and in the baseline
-//! instruction set), each mode's shading kernel over a fixed batch of fragments (and of pixels
-//! in lanes, as the deferred tiles hand them over), the shading pass's gather of a frame's
-//! visible pixels into those lanes, the raster-only frame, and the stages
-//! before shading (vertex, clip + setup, binning) and the sRGB encoder, so that any change
-//! shows its cost.
+//! Criterion benches: whole frames per mode (in `auto`'s instruction set, in the baseline
+//! one, and the fabric modes in AVX2 where `auto` is AVX-512), each mode's shading kernel
+//! over a fixed batch of fragments (and of pixels in lanes, as the deferred tiles hand them
+//! over), the shading pass's gather of a frame's visible pixels into those lanes, the
+//! raster-only frame, and the stages before shading (vertex, clip + setup, binning) and the
+//! sRGB encoder, so that any change shows its cost.
 //! `woven bench` is the product-level benchmark (Table 1); these are for looking at one piece.
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -82,6 +82,32 @@ fn frames(c: &mut Criterion) {
         &cfg,
     );
     frame(c, "frame/raster-only", &Unshaded { u: u.clone() }, &mesh, &cfg);
+    // Where `auto` is the AVX-512 set (`math::simd`), the fabric modes again in AVX2: what the
+    // AVX-512 copies gain, frame for frame.
+    if u.isa.avx512() {
+        let avx2 = Uniforms {
+            isa: Simd::Avx2.resolve().unwrap(),
+            ..u.clone()
+        };
+        let model = Model::new(&s.fabric);
+        frame(
+            c,
+            "frame-avx2/aniso",
+            &FabricShader::<ANISO> {
+                u: avx2.clone(),
+                model: model.clone(),
+            },
+            &mesh,
+            &cfg,
+        );
+        frame(
+            c,
+            "frame-avx2/fabric",
+            &FabricShader::<FULL> { u: avx2, model },
+            &mesh,
+            &cfg,
+        );
+    }
     // The same frames in the baseline instruction set: what the AVX2 paths (the shading
     // lanes, the visibility pass's 4×2 blocks, the sRGB encoder) gain, frame for frame.
     let base = Uniforms {
