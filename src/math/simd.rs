@@ -32,13 +32,15 @@
 //! says `mul_add`. Every other copy, Phong's and Gouraud's batches among them, stays AVX2 in
 //! it. `auto` picks it only on a core
 //! whose 512-bit units are full width and that measured faster with it (AMD family 1Ah,
-//! Zen 5: `woven bench`, aniso −14%, fabric −19%); elsewhere it measured no faster:
+//! Zen 5: `woven bench` at 2 threads, aniso −14.6%, fabric −18.5%); elsewhere it measured no
+//! faster:
 //! - on this project's Zen 4 it was slower than AVX2 (Zen 4 splits 512-bit operations in
 //!   two);
-//! - on an Intel Xeon with full-width units, aniso and fabric were within the noise;
-//! - on both, and on the Zen 5, Phong's batch compiled with it was slower (13–25%): LLVM
-//!   turns its normalisations into scalar divisions and roots there. So Phong and Gouraud
-//!   keep AVX2 in every set.
+//! - on an Intel Xeon with full-width units, aniso and fabric were within the noise.
+//!
+//! Phong's batch compiled with it was slower on the Xeon (25%) and on the Zen 5 (13–28%):
+//! LLVM turns its normalisations into scalar divisions and roots there. So Phong and Gouraud
+//! keep AVX2 in every set.
 //!
 //! Not here either: an AVX2 copy of the rasterizer's whole tile stage (no faster; its integer
 //! edge steps and scattered depth tests are not wider for it), and the forward tiles' walk in
