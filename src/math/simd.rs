@@ -24,13 +24,14 @@
 //! conversions mean what the language says. `tests/golden.rs` renders every golden in each set
 //! this machine has, and the fabric shader's lane tests run in each.
 //!
-//! AVX-512 (`--simd avx512`) is a third set, for the fabric modes' copies: the lit lanes,
-//! their terms per light and the model's points, and the shading pass's scan and gather that
-//! feed them. Their 32-lane batches are two 512-bit registers a value where AVX2 takes four,
-//! with 32 registers where AVX2 has 16, and mask registers for the selects. It is the same
-//! IEEE 754 arithmetic again; its features imply FMA, which changes nothing where no source
-//! says `mul_add`. Every other copy, Phong's and Gouraud's batches among them, stays AVX2 in
-//! it. `auto` picks it only on a core
+//! AVX-512 (`--simd avx512`) is a third set, for the deferred modes' shading: the fabric's
+//! lit lanes, their terms per light and the model's points, Phong's batches, their frames
+//! and Blinn–Phong's lights, and the shading pass's scan and gather that feed them. Their
+//! 32-lane batches are two 512-bit registers a value where AVX2 takes four, with 32 registers
+//! where AVX2 has 16, and mask registers for the selects. It is the same IEEE 754 arithmetic
+//! again; its features imply FMA, which changes nothing where no source says `mul_add`. Every
+//! other copy (the rasterizer's, the sRGB encoder, Gouraud's vertex batches, which call the
+//! AVX-512 lights) stays AVX2 in it. `auto` picks it only on a core
 //! whose 512-bit units are full width and that measured faster with it (AMD family 1Ah,
 //! Zen 5: `woven bench` at 2 threads, aniso −14.6%, fabric −18.5%); elsewhere it measured no
 //! faster:
@@ -38,9 +39,9 @@
 //!   two);
 //! - on an Intel Xeon with full-width units, aniso and fabric were within the noise.
 //!
-//! Phong's batch compiled with it was slower on the Xeon (25%) and on the Zen 5 (13–28%):
-//! LLVM turns its normalisations into scalar divisions and roots there. So Phong and Gouraud
-//! keep AVX2 in every set.
+//! Phong's batch compiled with it was slower on the Xeon (25%) and, at first, on the Zen 5
+//! (22%): LLVM turned its normalisations into scalar divisions and roots. Its AVX-512 copy
+//! has them in a call of their own (`Phong::frame_avx512`), where they stay in vectors.
 //!
 //! Not here either: an AVX2 copy of the rasterizer's whole tile stage (no faster; its integer
 //! edge steps and scattered depth tests are not wider for it), and the forward tiles' walk in
@@ -232,9 +233,9 @@ mod tests {
         // Gouraud's vertices, Blinn–Phong's lights, the sRGB encoder, the visibility pass's
         // blocks and the forward path's colour blocks, the shading pass's gather, the triangle
         // setup's groups of eight, the occlusion test, the visibility pass's and the forward
-        // blocks' loops, the shading pass's scan. AVX-512: the first three, the gather and
-        // the scan.
-        assert_eq!((avx2, avx512), (15, 5));
+        // blocks' loops, the shading pass's scan. AVX-512: the first four and Blinn–Phong's
+        // lights, Phong's frame, the gather and the scan.
+        assert_eq!((avx2, avx512), (15, 8));
     }
 
     #[test]

@@ -112,8 +112,12 @@ fn light_in<const N: usize, const SIDES: usize, const AVX2: bool>(
 ) {
     #[cfg(target_arch = "x86_64")]
     if AVX2 {
-        // SAFETY: `AVX2` is true only inside the `_avx2` copies, which run only where the CPU
-        // has AVX2.
+        if s.u.isa.avx512() {
+            // SAFETY: an `Isa` says AVX-512 only where the CPU has it (`math::simd`).
+            return unsafe { light_avx512(s, l, c) };
+        }
+        // SAFETY: `AVX2` is true only inside the `_avx2` and `_avx512` copies, which run only
+        // where the CPU has AVX2.
         return unsafe { light_avx2(s, l, c) };
     }
     light_call(s, l, c)
@@ -140,6 +144,13 @@ fn light_avx2<const N: usize, const SIDES: usize>(s: &Surface<'_, N>, l: &LightU
 /// the lit side's values, and added to that side: the bits of two one-sided calls at half
 /// the work. Gouraud's vertex stage, which lights both sides of every vertex, took 1.29 ms
 /// a frame of the bench scene at 1 thread with a lane a side, 0.77 ms with a lane a vertex.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+#[inline(never)]
+fn light_avx512<const N: usize, const SIDES: usize>(s: &Surface<'_, N>, l: &LightU, c: &mut [V3<N>; SIDES]) {
+    light(s, l, c)
+}
+
 #[inline(always)]
 fn light<const N: usize, const SIDES: usize>(s: &Surface<'_, N>, l: &LightU, c: &mut [V3<N>; SIDES]) {
     const { assert!(SIDES == 1 || SIDES == 2) };
@@ -328,28 +339,55 @@ impl Phong {
     #[inline(always)]
     fn lanes<const N: usize>(&self, inputs: impl FnOnce() -> Inputs<N>, mask: u32) -> [Vec3; N] {
         #[cfg(target_arch = "x86_64")]
+        if self.u.isa.avx512() {
+            // SAFETY: an `Isa` says AVX-512 only where the CPU has it (`math::simd`).
+            return unsafe { self.lanes_avx512(inputs, mask) };
+        }
+        #[cfg(target_arch = "x86_64")]
         if self.u.isa.avx2() {
             // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
             return unsafe { self.lanes_avx2(inputs, mask) };
         }
-        self.lanes_in::<N, false>(inputs(), mask)
+        self.lanes_in::<N, false>(self.frame(inputs()), mask)
     }
 
     /// [`Self::lanes`] compiled for AVX2 (`math::simd`).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
     fn lanes_avx2<const N: usize>(&self, inputs: impl FnOnce() -> Inputs<N>, mask: u32) -> [Vec3; N] {
-        self.lanes_in::<N, true>(inputs(), mask)
+        self.lanes_in::<N, true>(self.frame(inputs()), mask)
     }
 
+    /// [`Self::lanes`] compiled for AVX-512 (`math::simd`), with the frame a call of its own:
+    /// inlined into this copy, LLVM turned the normalisations of 32 lanes into 128 scalar
+    /// square roots and divisions, and the frame took 22% longer than in AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+    fn lanes_avx512<const N: usize>(&self, inputs: impl FnOnce() -> Inputs<N>, mask: u32) -> [Vec3; N] {
+        self.lanes_in::<N, true>(self.frame_avx512(inputs()), mask)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+    #[inline(never)]
+    fn frame_avx512<const N: usize>(&self, inputs: Inputs<N>) -> [V3<N>; 3] {
+        self.frame(inputs)
+    }
+
+    /// The points, the normals on the seen side and the view directions of `inputs`:
+    /// `Shader::fragment`'s, in lanes. `V3` is glam's arithmetic, operation for operation, and a
+    /// normalised normal is finite, so negating it is scaling by −1.
     #[inline(always)]
-    fn lanes_in<const N: usize, const AVX2: bool>(&self, (p, n, front): Inputs<N>, mask: u32) -> [Vec3; N] {
-        // `Shader::fragment`'s inputs in lanes: `V3` is glam's arithmetic, operation for
-        // operation, and a normalised normal is finite, so negating it is scaling by −1.
+    fn frame<const N: usize>(&self, (p, n, front): Inputs<N>) -> [V3<N>; 3] {
         let n = n.normalize_or_zero();
         let n = V3::select(each(|i| !front[i]), n.scale([-1.0; N]), n);
         let v = (V3::splat(self.u.eye) - p).normalize_or_zero();
-        shade_lanes_in::<N, AVX2>(&self.u, &self.m, [p, n, v], each(|l| mask & (1 << l) != 0))
+        [p, n, v]
+    }
+
+    #[inline(always)]
+    fn lanes_in<const N: usize, const AVX2: bool>(&self, at: [V3<N>; 3], mask: u32) -> [Vec3; N] {
+        shade_lanes_in::<N, AVX2>(&self.u, &self.m, at, each(|l| mask & (1 << l) != 0))
     }
 }
 
