@@ -31,10 +31,11 @@
 //! where AVX2 has 16, and mask registers for the selects. It is the same IEEE 754 arithmetic
 //! again; its features imply FMA, which changes nothing where no source says `mul_add`. Every
 //! other copy (the rasterizer's, the sRGB encoder, Gouraud's vertex batches, which call the
-//! AVX-512 lights) stays AVX2 in it. `auto` picks it only on a core
-//! whose 512-bit units are full width and that measured faster with it (AMD family 1Ah,
-//! Zen 5: `woven bench` at 2 threads, aniso −14.6%, fabric −18.5%); elsewhere it measured no
-//! faster:
+//! AVX-512 lights) stays AVX2 in it.
+//!
+//! `auto` picks it only on a core whose 512-bit units are full width and that measured
+//! faster with it: AMD family 1Ah, Zen 5 (`woven bench` at 2 threads: phong −7.5%, aniso
+//! −14.9%, fabric −22.2%). Elsewhere it measured no faster:
 //! - on this project's Zen 4 it was slower than AVX2 (Zen 4 splits 512-bit operations in
 //!   two);
 //! - on an Intel Xeon with full-width units, aniso and fabric were within the noise.
@@ -43,7 +44,7 @@
 //! (22%): LLVM turned its normalisations into scalar divisions and roots. Its AVX-512 copy
 //! has them in a call of their own (`Phong::frame_avx512`), where they stay in vectors.
 //!
-//! Not here either: an AVX2 copy of the rasterizer's whole tile stage (no faster; its integer
+//! Measured and left out: an AVX2 copy of the rasterizer's whole tile stage (no faster; its integer
 //! edge steps and scattered depth tests are not wider for it), and the forward tiles' walk in
 //! the visibility pass's AVX2 blocks (slower: Gouraud +0.9 ms a frame).
 
