@@ -2,7 +2,8 @@
 //! of the rasterizer.
 //!
 //! The shaders' lanes are compiled twice: for the build's target (SSE2 on any x86-64) and, on
-//! x86-64, for AVX2, which `auto` picks when the CPU has it. The copies are few and large, one
+//! x86-64, for AVX2, which `auto` picks when the CPU has it (and the deferred modes' a third
+//! time, for AVX-512: below). The copies are few and large, one
 //! per batch of work, so that the choice is made once per batch and the build stays quick:
 //! the lit fabric modes' batches of pixels and their terms per light ([`crate::shade::fabric`]),
 //! and the model's points they call ([`crate::fabric::model::Model::points_in`]),
@@ -59,12 +60,12 @@ pub const AVX512_FEATURES: &str = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,b
 /// An instruction set to ask for.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum Simd {
-    /// AVX2 if this CPU has it, else baseline.
+    /// AVX-512 on a Zen 5 or later (AMD family 1Ah), else AVX2 if this CPU has it, else baseline.
     #[default]
     Auto,
     /// AVX2 with BMI1/2, LZCNT and POPCNT: x86-64-v3 without FMA.
     Avx2,
-    /// AVX-512 (F, BW, DQ, VL) in the fabric modes' shading, AVX2 elsewhere.
+    /// AVX-512 (F, BW, DQ, VL) in the shading of phong, aniso and fabric, AVX2 elsewhere.
     Avx512,
     /// The build's own target: SSE2 on x86-64.
     Baseline,
@@ -131,7 +132,7 @@ impl Isa {
         matches!(self.0, Kind::Avx2 | Kind::Avx512)
     }
 
-    /// Whether the AVX-512 copies run (the fabric modes' shading): this CPU has
+    /// Whether the AVX-512 copies run (the deferred modes' shading): this CPU has
     /// [`AVX512_FEATURES`].
     #[inline(always)]
     pub fn avx512(self) -> bool {
