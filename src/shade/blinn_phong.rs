@@ -5,7 +5,7 @@
 //! the fixed-function OpenGL model (no 1/π, no normalisation of the lobe), with the specular term
 //! only where `N·L > 0`.
 
-use super::{LightU, Uniforms, facing_normal};
+use super::{Gather, LightU, Uniforms, facing_normal};
 use crate::math;
 use crate::math::lanes::{V3, any, each, select};
 use crate::math::simd::Isa;
@@ -135,6 +135,13 @@ fn light_avx2<const N: usize, const SIDES: usize>(s: &Surface<'_, N>, l: &LightU
     light(s, l, c)
 }
 
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+#[inline(never)]
+fn light_avx512<const N: usize, const SIDES: usize>(s: &Surface<'_, N>, l: &LightU, c: &mut [V3<N>; SIDES]) {
+    light(s, l, c)
+}
+
 /// The model's light term, `E · (albedo · N·L + specular · max(0, N·H)^shininess)` where
 /// `N·L > 0`.
 ///
@@ -144,13 +151,6 @@ fn light_avx2<const N: usize, const SIDES: usize>(s: &Surface<'_, N>, l: &LightU
 /// the lit side's values, and added to that side: the bits of two one-sided calls at half
 /// the work. Gouraud's vertex stage, which lights both sides of every vertex, took 1.29 ms
 /// a frame of the bench scene at 1 thread with a lane a side, 0.77 ms with a lane a vertex.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-#[inline(never)]
-fn light_avx512<const N: usize, const SIDES: usize>(s: &Surface<'_, N>, l: &LightU, c: &mut [V3<N>; SIDES]) {
-    light(s, l, c)
-}
-
 #[inline(always)]
 fn light<const N: usize, const SIDES: usize>(s: &Surface<'_, N>, l: &LightU, c: &mut [V3<N>; SIDES]) {
     const { assert!(SIDES == 1 || SIDES == 2) };
@@ -302,23 +302,13 @@ impl Shader for Phong {
     /// [`Uniforms::isa`].
     #[inline]
     fn fragments<const N: usize>(&self, f: &[Fragment<'_>; N], mask: u32) -> [Vec3; N] {
-        let inputs = || {
-            (
-                V3::from_vecs(f.each_ref().map(|f| f.vec3(0))),
-                V3::from_vecs(f.each_ref().map(|f| f.vec3(3))),
-                f.each_ref().map(|f| f.front),
-            )
-        };
-        self.lanes(inputs, mask)
+        self.lanes(f, mask)
     }
 
     /// A deferred batch in the same call, its varyings read as whole lanes.
     #[inline]
     fn pixels<const N: usize>(&self, p: &Pixels<N>, mask: u32) -> [Vec3; N] {
-        self.lanes(
-            || (V3::from_slots(&p.vary, 0), V3::from_slots(&p.vary, 3), p.front),
-            mask,
-        )
+        self.lanes(p, mask)
     }
 
     fn clear_color(&self) -> Vec3 {
@@ -332,12 +322,32 @@ impl Shader for Phong {
 /// A batch's inputs: position, normal and facing, in lanes.
 type Inputs<const N: usize> = (V3<N>, V3<N>, [bool; N]);
 
+/// A deferred batch's varyings as whole lanes.
+impl<const N: usize> Gather<Inputs<N>> for &Pixels<N> {
+    #[inline(always)]
+    fn gather(self) -> Inputs<N> {
+        (V3::from_slots(&self.vary, 0), V3::from_slots(&self.vary, 3), self.front)
+    }
+}
+
+/// Each fragment's varyings, a float at a time.
+impl<const N: usize> Gather<Inputs<N>> for &[Fragment<'_>; N] {
+    #[inline(always)]
+    fn gather(self) -> Inputs<N> {
+        (
+            V3::from_vecs(self.each_ref().map(|f| f.vec3(0))),
+            V3::from_vecs(self.each_ref().map(|f| f.vec3(3))),
+            self.each_ref().map(|f| f.front),
+        )
+    }
+}
+
 impl Phong {
     /// The lanes of a batch whose inputs `inputs` gathers (from fragments or from
     /// [`Pixels`]), in the instruction set of [`Uniforms::isa`]. The gathering is inlined into
     /// the set's copy.
     #[inline(always)]
-    fn lanes<const N: usize>(&self, inputs: impl FnOnce() -> Inputs<N>, mask: u32) -> [Vec3; N] {
+    fn lanes<const N: usize>(&self, inputs: impl Gather<Inputs<N>>, mask: u32) -> [Vec3; N] {
         #[cfg(target_arch = "x86_64")]
         if self.u.isa.avx512() {
             // SAFETY: an `Isa` says AVX-512 only where the CPU has it (`math::simd`).
@@ -348,23 +358,23 @@ impl Phong {
             // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
             return unsafe { self.lanes_avx2(inputs, mask) };
         }
-        self.lanes_in::<N, false>(self.frame(inputs()), mask)
+        self.lanes_in::<N, false>(self.frame(inputs.gather()), mask)
     }
 
     /// [`Self::lanes`] compiled for AVX2 (`math::simd`).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-    fn lanes_avx2<const N: usize>(&self, inputs: impl FnOnce() -> Inputs<N>, mask: u32) -> [Vec3; N] {
-        self.lanes_in::<N, true>(self.frame(inputs()), mask)
+    fn lanes_avx2<const N: usize>(&self, inputs: impl Gather<Inputs<N>>, mask: u32) -> [Vec3; N] {
+        self.lanes_in::<N, true>(self.frame(inputs.gather()), mask)
     }
 
     /// [`Self::lanes`] compiled for AVX-512 (`math::simd`), with the frame a call of its own:
     /// inlined into this copy, LLVM turned the normalisations of 32 lanes into 128 scalar
-    /// square roots and divisions, and the frame took 22% longer than in AVX2.
+    /// square roots and divisions, and a phong frame took 22% longer than in AVX2.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-    fn lanes_avx512<const N: usize>(&self, inputs: impl FnOnce() -> Inputs<N>, mask: u32) -> [Vec3; N] {
-        self.lanes_in::<N, true>(self.frame_avx512(inputs()), mask)
+    fn lanes_avx512<const N: usize>(&self, inputs: impl Gather<Inputs<N>>, mask: u32) -> [Vec3; N] {
+        self.lanes_in::<N, true>(self.frame_avx512(inputs.gather()), mask)
     }
 
     #[cfg(target_arch = "x86_64")]

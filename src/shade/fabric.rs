@@ -6,7 +6,7 @@
 //! Which of them a shader is, is the const parameter `LOOK`: a compile-time constant, so each
 //! look gets its own monomorphised fragment function, with no per-pixel dispatch.
 
-use super::{LightU, Uniforms, facing_normal};
+use super::{Gather, LightU, Uniforms, facing_normal};
 use crate::fabric::lanes::Points;
 use crate::fabric::model::{Model, Point};
 use crate::fabric::{Yarn, filter, noise};
@@ -140,25 +140,16 @@ impl<const L: usize> Inputs<L> {
     }
 }
 
-/// Where a batch's [`Inputs`] come from: a deferred batch's lanes or a batch of fragments,
-/// gathered inside each instruction set's copy of [`FabricShader::lit_lanes`]. A trait, not
-/// a closure: called from the three copies, the closure was compiled once, out of line and
-/// without their features, and its `Inputs` copied back (the AVX2 fabric frame +7.4 M
-/// instructions when the AVX-512 copy came in).
-trait Gather<const L: usize>: Copy {
-    fn inputs(self) -> Inputs<L>;
-}
-
-impl<const L: usize> Gather<L> for &Pixels<L> {
+impl<const L: usize> Gather<Inputs<L>> for &Pixels<L> {
     #[inline(always)]
-    fn inputs(self) -> Inputs<L> {
+    fn gather(self) -> Inputs<L> {
         Inputs::of_pixels(self)
     }
 }
 
-impl<const L: usize> Gather<L> for &[Fragment<'_>; L] {
+impl<const L: usize> Gather<Inputs<L>> for &[Fragment<'_>; L] {
     #[inline(always)]
-    fn inputs(self) -> Inputs<L> {
+    fn gather(self) -> Inputs<L> {
         Inputs::of_fragments(self)
     }
 }
@@ -169,7 +160,7 @@ impl<const LOOK: u8> FabricShader<LOOK> {
     /// the lights in lanes, each lane equal to [`Shader::fragment`] bit for bit, in the
     /// instruction set of [`Uniforms::isa`]. The gathering is inlined into the set's copy.
     #[inline(always)]
-    fn lit_lanes<const L: usize>(&self, inputs: impl Gather<L>, mask: u32) -> [Vec3; L] {
+    fn lit_lanes<const L: usize>(&self, inputs: impl Gather<Inputs<L>>, mask: u32) -> [Vec3; L] {
         #[cfg(target_arch = "x86_64")]
         if self.u.isa.avx512() {
             // SAFETY: an `Isa` says AVX-512 only where the CPU has it (`math::simd`).
@@ -180,21 +171,21 @@ impl<const LOOK: u8> FabricShader<LOOK> {
             // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
             return unsafe { self.lit_lanes_avx2(inputs, mask) };
         }
-        self.lit_lanes_in(inputs.inputs(), mask)
+        self.lit_lanes_in(inputs.gather(), mask)
     }
 
     /// [`Self::lit_lanes`] compiled for AVX2 (`math::simd`: x86-64-v3 without FMA).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-    fn lit_lanes_avx2<const L: usize>(&self, inputs: impl Gather<L>, mask: u32) -> [Vec3; L] {
-        self.lit_lanes_in(inputs.inputs(), mask)
+    fn lit_lanes_avx2<const L: usize>(&self, inputs: impl Gather<Inputs<L>>, mask: u32) -> [Vec3; L] {
+        self.lit_lanes_in(inputs.gather(), mask)
     }
 
     /// [`Self::lit_lanes`] compiled for AVX-512 (`math::simd`: x86-64-v4).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-    fn lit_lanes_avx512<const L: usize>(&self, inputs: impl Gather<L>, mask: u32) -> [Vec3; L] {
-        self.lit_lanes_in(inputs.inputs(), mask)
+    fn lit_lanes_avx512<const L: usize>(&self, inputs: impl Gather<Inputs<L>>, mask: u32) -> [Vec3; L] {
+        self.lit_lanes_in(inputs.gather(), mask)
     }
 
     /// [`Self::lit_lanes`]'s body, inlined into each instruction set's copy; the model's points

@@ -203,3 +203,14 @@ pub fn facing_normal(n: Vec3, front: bool) -> Vec3 {
     let n = n.normalize_or_zero();
     if front { n } else { -n }
 }
+
+/// Where a shader's batch gets its inputs `T` from: a deferred batch's lanes ([`Pixels`]) or a
+/// batch of fragments, gathered inside each instruction set's copy of the batch. A trait with
+/// an `#[inline(always)]` method, not a closure: a closure called from three copies (baseline,
+/// AVX2, AVX-512) may be compiled once, out of line and without their features, its result
+/// copied back. The fabric's was (its AVX2 frame +7.4 M instructions).
+///
+/// [`Pixels`]: crate::raster::Pixels
+pub(crate) trait Gather<T>: Copy {
+    fn gather(self) -> T;
+}
