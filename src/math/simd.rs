@@ -45,9 +45,11 @@
 //! (22%): LLVM turned its normalisations into scalar divisions and roots. Its AVX-512 copy
 //! has them in a call of their own (`Phong::frame_avx512`), where they stay in vectors.
 //!
-//! Measured and left out: an AVX2 copy of the rasterizer's whole tile stage (no faster; its integer
-//! edge steps and scattered depth tests are not wider for it), and the forward tiles' walk in
-//! the visibility pass's AVX2 blocks (slower: Gouraud +0.9 ms a frame).
+//! Measured and left out: an AVX2 copy of the rasterizer's whole tile stage (no faster; its
+//! integer edge steps and scattered depth tests are not wider for it), the forward tiles'
+//! walk in the visibility pass's AVX2 blocks (slower: Gouraud +0.9 ms a frame), and AVX-512
+//! copies of the visibility pass's and the forward tiles' loops (no faster on the Zen 5:
+//! their work is in `raster::block`'s AVX2 intrinsics).
 
 /// The target features of every AVX2 copy: x86-64-v3 without FMA. `#[target_feature]` takes
 /// only a literal, so each copy spells this out; a test holds them to it.

@@ -172,7 +172,9 @@ mod avx2 {
         }
     }
 
-    /// [`fill`] compiled with AVX-512's 32 vector registers.
+    /// [`fill`] compiled with AVX-512 enabled: the same AVX2 intrinsics, with 32 vector
+    /// registers for them. The fabric's gather, 12 varyings a pixel, took 26% less time so on
+    /// the Zen 5 (`gather/fabric/avx512` against `…/avx2`); Phong's six, no less.
     ///
     /// SAFETY: `src.len` must be at least `3 · S::INTERPOLATED` (`super::fill` asserts it).
     #[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
