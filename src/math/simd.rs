@@ -182,10 +182,20 @@ fn has_avx512() -> bool {
 fn full_width_512() -> bool {
     use std::arch::x86_64::__cpuid;
     let vendor = __cpuid(0);
-    let amd = (vendor.ebx, vendor.edx, vendor.ecx) == (0x6874_7541, 0x6974_6e65, 0x444d_4163);
-    let sig = __cpuid(1).eax;
-    let base = (sig >> 8) & 0xf;
-    let family = if base == 0xf { base + ((sig >> 20) & 0xff) } else { base };
+    amd_zen5_or_later((vendor.ebx, vendor.edx, vendor.ecx), __cpuid(1).eax)
+}
+
+/// [`full_width_512`] of CPUID's vendor words (leaf 0: EBX, EDX, ECX) and signature (leaf 1:
+/// EAX): "AuthenticAMD" and a family, base plus extended where the base is 0xF, of 1Ah or more.
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+fn amd_zen5_or_later(vendor: (u32, u32, u32), signature: u32) -> bool {
+    let amd = vendor == (0x6874_7541, 0x6974_6e65, 0x444d_4163);
+    let base = (signature >> 8) & 0xf;
+    let family = if base == 0xf {
+        base + ((signature >> 20) & 0xff)
+    } else {
+        base
+    };
     amd && family >= 0x1a
 }
 
@@ -240,6 +250,24 @@ mod tests {
         // blocks' loops, the shading pass's scan. AVX-512: the first four and Blinn–Phong's
         // lights, Phong's frame, the gather and the scan.
         assert_eq!((avx2, avx512), (15, 8));
+    }
+
+    /// The family test on the signatures of the cores measured: this session's Zen 5 (family
+    /// 1Ah, model 2), a Zen 4 (19h) and the Intel Xeon (family 6, model 167), and the vendors.
+    #[test]
+    fn only_zen5_and_later_count_as_full_width() {
+        let amd = (0x6874_7541, 0x6974_6e65, 0x444d_4163); // "Auth" "enti" "cAMD"
+        let intel = (0x756e_6547, 0x4965_6e69, 0x6c65_746e); // "Genu" "ineI" "ntel"
+        assert!(amd_zen5_or_later(amd, 0x00b0_0f21), "Zen 5");
+        assert!(amd_zen5_or_later(amd, 0x00b4_0f40), "a later Zen 5 model");
+        assert!(amd_zen5_or_later(amd, 0x00c0_0f00), "family 1Bh");
+        assert!(!amd_zen5_or_later(amd, 0x00a1_0f11), "Zen 4");
+        assert!(!amd_zen5_or_later(amd, 0x0080_0f12), "Zen 2");
+        assert!(!amd_zen5_or_later(intel, 0x000a_0671), "the Intel Xeon");
+        assert!(
+            !amd_zen5_or_later(intel, 0x00b0_0f21),
+            "an Intel vendor with Zen 5's signature"
+        );
     }
 
     #[test]
