@@ -185,11 +185,15 @@ fn full_width_512() -> bool {
     amd_zen5_or_later((vendor.ebx, vendor.edx, vendor.ecx), __cpuid(1).eax)
 }
 
+/// CPUID leaf 0's vendor words (EBX, EDX, ECX) of AMD: "Auth", "enti", "cAMD".
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+const AUTHENTIC_AMD: (u32, u32, u32) = (0x6874_7541, 0x6974_6e65, 0x444d_4163);
+
 /// [`full_width_512`] of CPUID's vendor words (leaf 0: EBX, EDX, ECX) and signature (leaf 1:
 /// EAX): "AuthenticAMD" and a family, base plus extended where the base is 0xF, of 1Ah or more.
 #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 fn amd_zen5_or_later(vendor: (u32, u32, u32), signature: u32) -> bool {
-    let amd = vendor == (0x6874_7541, 0x6974_6e65, 0x444d_4163);
+    let amd = vendor == AUTHENTIC_AMD;
     let base = (signature >> 8) & 0xf;
     let family = if base == 0xf {
         base + ((signature >> 20) & 0xff)
@@ -256,7 +260,7 @@ mod tests {
     /// 1Ah, model 2), a Zen 4 (19h) and the Intel Xeon (family 6, model 167), and the vendors.
     #[test]
     fn only_zen5_and_later_count_as_full_width() {
-        let amd = (0x6874_7541, 0x6974_6e65, 0x444d_4163); // "Auth" "enti" "cAMD"
+        let amd = AUTHENTIC_AMD;
         let intel = (0x756e_6547, 0x4965_6e69, 0x6c65_746e); // "Genu" "ineI" "ntel"
         assert!(amd_zen5_or_later(amd, 0x00b0_0f21), "Zen 5");
         assert!(amd_zen5_or_later(amd, 0x00b4_0f40), "a later Zen 5 model");
