@@ -412,6 +412,28 @@ fn pow(c: &mut Criterion) {
     let hundred = vec![100.0f32; 16384];
     c.bench_function("pow16k/lanes16/normal", |b| b.iter(|| lanes::<16>(&normal, &hundred)));
     c.bench_function("pow16k/lanes16/subnormal", |b| b.iter(|| lanes::<16>(&tiny, &hundred)));
+    // `pow` compiled in AVX2 over 16 and over 32 lanes, as the shaders call it: two and four
+    // registers of each value, so two and four independent chains a statement.
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+        fn arrays<const N: usize>(x: &[f32], y: &[f32], out: &mut [f32]) {
+            for ((x, y), o) in x.chunks_exact(N).zip(y.chunks_exact(N)).zip(out.chunks_exact_mut(N)) {
+                o.copy_from_slice(&woven::math::pow::pow_lanes_inline::<N>(
+                    x.try_into().unwrap(),
+                    y.try_into().unwrap(),
+                ));
+            }
+        }
+        let mut out = vec![0.0f32; 16384];
+        // SAFETY (both): the CPU has AVX2, checked above.
+        c.bench_function("pow16k/avx2/arrays16", |b| {
+            b.iter(|| unsafe { arrays::<16>(&normal, &hundred, black_box(&mut out)) })
+        });
+        c.bench_function("pow16k/avx2/arrays32", |b| {
+            b.iter(|| unsafe { arrays::<32>(&normal, &hundred, black_box(&mut out)) })
+        });
+    }
 }
 
 /// The sRGB encoder over the linear colours of the fabric frame of the bench scene (each

@@ -11,7 +11,7 @@
 
 use super::model::{FarField, Model};
 use crate::math::lanes::{V3, all, each, floor, is_finite, select, trunc_small};
-use crate::math::pow::pow_lanes_by16 as pow_lanes;
+use crate::math::pow::pow_lanes_inline;
 use crate::math::simd::Isa;
 use core::f32::consts::PI;
 
@@ -492,7 +492,7 @@ impl Model {
         let specular: [bool; N] = each(|i| yarn_lit[i] && !p.gap[i]);
         let base = select(specular, each(|i| hz[i].max(1e-8)), [0.5; N]);
         let exponent = select(specular, exponent, [1.5; N]);
-        let pw = pow_lanes(base, exponent);
+        let pw = pow_lanes_inline(base, exponent);
         let spec: [f32; N] = each(|i| {
             let norm = p.norm[i];
             let fresnel = r_s + (1.0 - r_s) * pow5(1.0 - kh[i]);

@@ -51,25 +51,15 @@ pub fn pow_lanes<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
     pow_lanes_inline(x, y)
 }
 
-/// [`pow_lanes_inline`] over `N` lanes taken 16 at a time where `N` is a multiple of 16 (any
-/// other `N` in one call): the same bits lane for lane, since no lane's arithmetic reads
-/// another's. For the shaders' 32-lane batches: with AVX2 a 32-lane value is four registers,
-/// and pow's thirty live values spilled to the stack; at 16 half as many do.
-#[inline(always)]
-pub fn pow_lanes_by16<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
-    if N % 16 != 0 {
-        return pow_lanes_inline(x, y);
-    }
-    let mut out = [0.0; N];
-    for c in (0..N).step_by(16) {
-        let part = pow_lanes_inline::<16>(each(|i| x[c + i]), each(|i| y[c + i]));
-        out[c..c + 16].copy_from_slice(&part);
-    }
-    out
-}
-
 /// [`pow_lanes`], always inlined: for code compiled in more than one instruction set
 /// ([`super::simd`]), each copy of which must hold its own.
+///
+/// The shaders call it over their whole 32-lane batch, four AVX2 registers a value. Each step
+/// of `pow` waits on the one before, so its time is the chain's latency more than its count;
+/// four registers a statement are four chains in flight. Its thirty live values then spill,
+/// and over 16 lanes at a time (two calls for a batch) half as many did, but two chains
+/// measured slower than four with the spills (twenty-third pass: criterion's
+/// `pow16k/avx2/arrays16` 90 µs, `arrays32` 74 µs; aniso's frame −4%, phong's −4%).
 #[inline(always)]
 pub fn pow_lanes_inline<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
     let hx: [i32; N] = each(|i| x[i].to_bits() as i32);
@@ -307,13 +297,13 @@ mod tests {
         }
     }
 
-    /// [`pow_lanes_by16`] at the shaders' widths, 32 and 16, and at 8 (one call of
-    /// [`pow_lanes_inline`]): every lane libm's, with the special values among random ones so
+    /// [`pow_lanes_inline`] at the shaders' widths, 32 (their batches) and 16 (Gouraud's
+    /// vertices), and at 8: every lane libm's, with the special values among random ones so
     /// that some chunks take the fallback and their neighbours do not.
     #[test]
-    fn by16_is_libm_in_every_lane() {
+    fn wide_lanes_are_libm_in_every_lane() {
         fn check<const N: usize>(x: [f32; N], y: [f32; N]) {
-            let got = pow_lanes_by16(x, y);
+            let got = pow_lanes_inline(x, y);
             for i in 0..N {
                 let want = libm::powf(x[i], y[i]);
                 assert!(

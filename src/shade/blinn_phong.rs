@@ -168,7 +168,7 @@ fn light<const N: usize, const SIDES: usize>(s: &Surface<'_, N>, l: &LightU, c: 
     let ndh = on_lit_side::<N, SIDES>(front, nv.dot(h));
     // Unlit lanes raise ½ to the shininess: a dummy on pow's fast path, never used.
     let ndh = select(lit, each(|i| ndh[i].max(0.0)), [0.5; N]);
-    let spec = math::pow::pow_lanes_by16(ndh, [m.shininess; N]);
+    let spec = math::pow::pow_lanes_inline(ndh, [m.shininess; N]);
     let add = e * (V3::splat(m.albedo).scale(ndl) + V3::splat(m.specular).scale(spec));
     for (k, c) in c.iter_mut().enumerate() {
         // With one side, a lit lane is a front one.
