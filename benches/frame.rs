@@ -412,8 +412,9 @@ fn pow(c: &mut Criterion) {
     let hundred = vec![100.0f32; 16384];
     c.bench_function("pow16k/lanes16/normal", |b| b.iter(|| lanes::<16>(&normal, &hundred)));
     c.bench_function("pow16k/lanes16/subnormal", |b| b.iter(|| lanes::<16>(&tiny, &hundred)));
-    // `pow` compiled in AVX2 over 16 and over 32 lanes, as the shaders call it: two and four
-    // registers of each value, so two and four independent chains a statement.
+    // `pow` compiled in AVX2 over 16 lanes (how the shaders called it until the twenty-third
+    // pass) and over 32 (their batch, how they call it now): two and four registers of each
+    // value, so two and four independent chains a statement.
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
