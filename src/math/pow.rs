@@ -7,9 +7,10 @@
 //! ±1, 2 or ½, no overflow) is nothing but `+ − × ÷` and bit masks, the same operations in
 //! the same order, so it rounds identically on every IEEE 754 platform. Written once over
 //! `[f32; N]` lanes: [`pow`] is `N = 1`, [`pow_lanes`] the same code over any number of lanes
-//! (the shaders' batches take 32), which the compiler turns into SIMD (SSE2 on any x86-64). Every lane outside the common path
-//! (NaN, ±0, ∞, negative or subnormal `x`, huge `y`, overflow, `y·log2 x` exactly −150)
-//! falls back to `libm::powf` itself, so the function equals libm's for every input.
+//! (the shaders' batches take 32), which the compiler turns into SIMD (SSE2 on any x86-64).
+//! Every lane outside the common path (NaN, ±0, ∞, negative or subnormal `x`, huge `y`,
+//! overflow, `y·log2 x` exactly −150) falls back to `libm::powf` itself, so the function
+//! equals libm's for every input.
 //! `tests::matches_libm_everywhere` checks this on exhaustive and random inputs.
 
 use super::lanes::{any, each, trunc_small};
