@@ -197,6 +197,12 @@ mod avx2 {
         /// `i + stride` (the walk checks its whole rectangle once, [`walk`]: a bounds check
         /// per block was a fifth of a covered block's instructions).
         unsafe fn block(&mut self, w: &Blocks, e: &[__m256i; 3], i: usize, stride: usize, mask: u32);
+
+        /// Whether the walk hands the sink the blocks that cover no pixel too, with `mask` 0,
+        /// where it must change nothing. Small triangles make the test of a block's mask a
+        /// branch that mispredicts often: where a block costs less than that, it is cheaper
+        /// to do every block of the walk.
+        const EMPTY_BLOCKS: bool;
     }
 
     /// Walks `tri` over `[x0, y0, x1, y1]` in blocks, handing `sink` each that covers a pixel;
@@ -204,13 +210,13 @@ mod avx2 {
     /// `len` is the length of the shortest buffer `sink` writes, all of them laid out as
     /// `target`'s.
     #[inline(always)]
-    fn walk(
+    fn walk<S: Sink>(
         tri: &Triangle,
         rect: TileRect,
         [x0, y0, x1, y1]: [i32; 4],
         target: &Target<'_>,
         len: usize,
-        sink: &mut impl Sink,
+        sink: &mut S,
     ) -> bool {
         // Blocks start at even columns and rows (`x0`, `y0`), as quads do.
         // The lanes the walk reads: up to its last block's right column and bottom row (the
@@ -247,7 +253,7 @@ mod avx2 {
             loop {
                 let last = x == last_x;
                 let mask = w.mask(&e) & rows & if last { cols } else { 0xff };
-                if mask != 0 {
+                if S::EMPTY_BLOCKS || mask != 0 {
                     // SAFETY: block `(x, y)` of the walk, inside the rectangle checked above.
                     unsafe { sink.block(&w, &e, i, stride, mask) };
                 }
@@ -316,6 +322,12 @@ mod avx2 {
     }
 
     impl Sink for Ids {
+        /// A block that covers nothing passes no depth test and blends every value back as it
+        /// was read. About twenty instructions, against a branch on the mask that the bench
+        /// scene's small triangles mispredict (twenty-fourth pass: aniso's and fabric's frames
+        /// 3–4% faster).
+        const EMPTY_BLOCKS: bool = true;
+
         #[inline(always)]
         unsafe fn block(&mut self, w: &Blocks, e: &[__m256i; 3], i: usize, stride: usize, mask: u32) {
             // SAFETY: the four values at `i` and at `i + stride` of both buffers, in bounds by
@@ -436,6 +448,11 @@ mod avx2 {
     }
 
     impl<P: Paint> Sink for Colors<P> {
+        /// Its blocks test their depths first, then interpolate and blend colours where a
+        /// pixel passes, behind a branch of their own: handed empty blocks as well, Gouraud's
+        /// frame was no faster, and with that branch gone too, 8% slower (twenty-fourth pass).
+        const EMPTY_BLOCKS: bool = false;
+
         #[inline(always)]
         unsafe fn block(&mut self, w: &Blocks, e: &[__m256i; 3], i: usize, stride: usize, mask: u32) {
             // SAFETY: the four values at `i` and at `i + stride` of both buffers (twelve floats
