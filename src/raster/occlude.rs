@@ -140,8 +140,9 @@ mod imp {
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use core::arch::x86_64::{
-        _CMP_GT_OQ, _mm256_cmp_ps, _mm256_cmpgt_epi32, _mm256_loadu_ps, _mm256_maskload_ps, _mm256_movemask_ps,
-        _mm256_or_ps, _mm256_set1_epi32, _mm256_set1_ps, _mm256_setr_epi32, _mm256_setzero_ps,
+        _CMP_GT_OQ, _mm256_and_ps, _mm256_castsi256_ps, _mm256_cmp_ps, _mm256_cmpgt_epi32, _mm256_loadu_ps,
+        _mm256_maskload_ps, _mm256_movemask_ps, _mm256_or_ps, _mm256_set1_epi32, _mm256_set1_ps, _mm256_setr_epi32,
+        _mm256_setzero_ps,
     };
 
     /// [`super::imp::at_most`] in AVX2; inlined into the AVX2 visibility pass.
@@ -161,6 +162,18 @@ mod avx2 {
         // each full load reads 8 depths of it, and the masked load only its last `rest`.
         unsafe {
             let mut row = depth.as_ptr().add(start);
+            if n <= 8 {
+                // A row of a small triangle's walk is one masked load: every row is read and
+                // the answer taken once, without a branch per row on its depths or on its
+                // loads, which the bench scene's mix of triangle widths mispredicts.
+                let tail = _mm256_cmpgt_epi32(_mm256_set1_epi32(n as i32), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+                let mut over = _mm256_setzero_ps();
+                for _ in 0..rows {
+                    over = _mm256_or_ps(over, _mm256_cmp_ps::<_CMP_GT_OQ>(_mm256_maskload_ps(row, tail), f));
+                    row = row.add(stride);
+                }
+                return _mm256_movemask_ps(_mm256_and_ps(over, _mm256_castsi256_ps(tail))) == 0;
+            }
             for _ in 0..rows {
                 let mut over = _mm256_setzero_ps();
                 for c in 0..whole {
