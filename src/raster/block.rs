@@ -205,10 +205,10 @@ mod avx2 {
         const EMPTY_BLOCKS: bool;
     }
 
-    /// Walks `tri` over `[x0, y0, x1, y1]` in blocks, handing `sink` each that covers a pixel;
-    /// `false`, with nothing handed, where the walk's lane values do not all fit in `i32`.
-    /// `len` is the length of the shortest buffer `sink` writes, all of them laid out as
-    /// `target`'s.
+    /// Walks `tri` over `[x0, y0, x1, y1]` in blocks, handing `sink` each that covers a pixel
+    /// (every block, if [`Sink::EMPTY_BLOCKS`]); `false`, with nothing handed, where the
+    /// walk's lane values do not all fit in `i32`. `len` is the length of the shortest buffer
+    /// `sink` writes, all of them laid out as `target`'s.
     #[inline(always)]
     fn walk<S: Sink>(
         tri: &Triangle,
@@ -324,8 +324,8 @@ mod avx2 {
     impl Sink for Ids {
         /// A block that covers nothing passes no depth test and blends every value back as it
         /// was read. About twenty instructions, against a branch on the mask that the bench
-        /// scene's small triangles mispredict (twenty-fourth pass: aniso's and fabric's frames
-        /// 3–4% faster).
+        /// scene's small triangles mispredict (twenty-fourth pass: the deferred modes' frames
+        /// 2.6–4.1% faster).
         const EMPTY_BLOCKS: bool = true;
 
         #[inline(always)]

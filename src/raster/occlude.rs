@@ -16,7 +16,8 @@
 //! * [`at_most`]: whether every depth in the buffer over the walk's pixels is at or below that
 //!   floor, read straight from the buffer, so nothing has to be kept up to date as triangles
 //!   are drawn (a hierarchical depth buffer would have to be). A row at a time, four depths an
-//!   instruction (eight with AVX2), with an answer at the first row that holds a nearer depth.
+//!   instruction (eight with AVX2), with an answer at the first row that holds a nearer depth
+//!   (with AVX2, up to 8 wide, after every row: see `avx2::at_most`).
 //!
 //! On that frame the test skips 35k of the 59k walks, at about 100 instructions a walk; the
 //! tile stage went from 101.0 M to 78.4 M instructions (callgrind, 1 thread). The naive
@@ -68,7 +69,8 @@ pub fn depth_floor(tri: &Triangle) -> f32 {
 
 /// Whether every depth in `target` over the rows `y0..=y1` and the columns `x0..=x1 | 1`
 /// (`x0` even, both inside the target's window) is at most `floor`; the answer comes as soon as
-/// a row holds a depth beyond it, which for a visible triangle is usually the first.
+/// a row holds a depth beyond it, which for a visible triangle is usually the first (with
+/// AVX2, a walk up to 8 wide reads all its rows first).
 ///
 /// Each row is read four depths at a time and then two (rows are padded so that both fit);
 /// with AVX2, eight at a time and a masked tail.
@@ -134,9 +136,12 @@ mod imp {
 }
 
 /// [`imp::at_most`] eight depths an instruction: a row of a walk up to 8 wide is one masked
-/// load, one compare and one `movmskps`, where SSE2 takes a loop
-/// of four-wide loads and a pair. The lanes past `n` are masked off in the load, which reads
-/// nothing there, and in the compare's bits.
+/// load and one compare, where SSE2 takes a loop of four-wide loads and a pair. The lanes past
+/// `n` are masked off in the load, which reads nothing there, and in the compare's bits.
+///
+/// Up to 8 wide the rows' compares are ORed and tested once, after the last row: most walks
+/// are hidden and read every row anyway, and a test a row, like the loads' loop for a
+/// triangle's width, was a branch that the bench scene's triangles mispredicted.
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use core::arch::x86_64::{
