@@ -325,7 +325,7 @@ mod avx2 {
         /// A block that covers nothing passes no depth test and blends every value back as it
         /// was read. About twenty instructions, against a branch on the mask that the bench
         /// scene's small triangles mispredict (twenty-fourth pass: the deferred modes' frames
-        /// 2.6–4.1% faster).
+        /// 2.6–4.1% faster at 1 thread).
         const EMPTY_BLOCKS: bool = true;
 
         #[inline(always)]
