@@ -114,6 +114,8 @@ mod imp {
         assert!(n % 2 == 0 && rows >= 1 && start + (rows - 1) * stride + n <= depth.len());
         // SAFETY: SSE2 is enabled for the whole build. Row `r` is `depth[start + r·stride..][..n]`,
         // inside `depth` by the assertion; each load reads 16 or (the last two) 8 bytes of it.
+        // The row pointer steps past the last row unread, with `wrapping_add`, which may leave
+        // the buffer.
         unsafe {
             let (f, mut row) = (_mm_set1_ps(floor), depth.as_ptr().add(start));
             let mut v = f;
@@ -128,7 +130,7 @@ mod imp {
                 if _mm_movemask_ps(_mm_cmpgt_ps(v, f)) != 0 {
                     return false;
                 }
-                row = row.add(stride);
+                row = row.wrapping_add(stride);
             }
             true
         }
@@ -164,20 +166,22 @@ mod avx2 {
         );
         let keep = (1u32 << rest) - 1;
         // SAFETY: row `r` is `depth[start + r·stride..][..n]`, inside `depth` by the assertion;
-        // each full load reads 8 depths of it, and the masked load only its last `rest`.
+        // each full load reads 8 depths of it, and each masked load only its lanes below `n`
+        // (up to 8 wide) or its last `rest`. The row pointer steps past the last row unread,
+        // so it steps with `wrapping_add`, which may leave the buffer.
         unsafe {
             let mut row = depth.as_ptr().add(start);
             if n <= 8 {
                 // A row of a small triangle's walk is one masked load: every row is read and
                 // the answer taken once, without a branch per row on its depths or on its
                 // loads, which the bench scene's mix of triangle widths mispredicts.
-                let tail = _mm256_cmpgt_epi32(_mm256_set1_epi32(n as i32), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+                let live = _mm256_cmpgt_epi32(_mm256_set1_epi32(n as i32), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
                 let mut over = _mm256_setzero_ps();
                 for _ in 0..rows {
-                    over = _mm256_or_ps(over, _mm256_cmp_ps::<_CMP_GT_OQ>(_mm256_maskload_ps(row, tail), f));
-                    row = row.add(stride);
+                    over = _mm256_or_ps(over, _mm256_cmp_ps::<_CMP_GT_OQ>(_mm256_maskload_ps(row, live), f));
+                    row = row.wrapping_add(stride);
                 }
-                return _mm256_movemask_ps(_mm256_and_ps(over, _mm256_castsi256_ps(tail))) == 0;
+                return _mm256_movemask_ps(_mm256_and_ps(over, _mm256_castsi256_ps(live))) == 0;
             }
             for _ in 0..rows {
                 let mut over = _mm256_setzero_ps();
@@ -192,7 +196,7 @@ mod avx2 {
                 if beyond != 0 {
                     return false;
                 }
-                row = row.add(stride);
+                row = row.wrapping_add(stride);
             }
             true
         }
