@@ -147,10 +147,17 @@ mod imp {
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use core::arch::x86_64::{
-        _CMP_GT_OQ, _mm256_and_ps, _mm256_castsi256_ps, _mm256_cmp_ps, _mm256_cmpgt_epi32, _mm256_loadu_ps,
+        __m256i, _CMP_GT_OQ, _mm256_and_ps, _mm256_castsi256_ps, _mm256_cmp_ps, _mm256_cmpgt_epi32, _mm256_loadu_ps,
         _mm256_maskload_ps, _mm256_movemask_ps, _mm256_or_ps, _mm256_set1_epi32, _mm256_set1_ps, _mm256_setr_epi32,
         _mm256_setzero_ps,
     };
+
+    /// The first `k` lanes (`k ≤ 8`), their sign bits set: a masked load's mask.
+    #[inline(always)]
+    fn first_lanes(k: usize) -> __m256i {
+        // SAFETY: the callers are compiled with AVX2 (`at_most`), which the CPU has.
+        unsafe { _mm256_cmpgt_epi32(_mm256_set1_epi32(k as i32), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)) }
+    }
 
     /// [`super::imp::at_most`] in AVX2; inlined into the AVX2 visibility pass.
     #[inline]
@@ -159,11 +166,8 @@ mod avx2 {
         assert!(rows >= 1 && start + (rows - 1) * stride + n <= depth.len());
         let (whole, rest) = (n / 8, n % 8);
         let f = _mm256_set1_ps(floor);
-        // The first `rest` lanes of the last load: their sign bits set.
-        let tail = _mm256_cmpgt_epi32(
-            _mm256_set1_epi32(rest as i32),
-            _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
-        );
+        // The first `rest` lanes of the last load.
+        let tail = first_lanes(rest);
         let keep = (1u32 << rest) - 1;
         // SAFETY: row `r` is `depth[start + r·stride..][..n]`, inside `depth` by the assertion;
         // each full load reads 8 depths of it, and each masked load only its lanes below `n`
@@ -175,7 +179,7 @@ mod avx2 {
                 // A row of a small triangle's walk is one masked load: every row is read and
                 // the answer taken once, without a branch per row on its depths or on its
                 // loads, which the bench scene's mix of triangle widths mispredicts.
-                let live = _mm256_cmpgt_epi32(_mm256_set1_epi32(n as i32), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+                let live = first_lanes(n);
                 let mut over = _mm256_setzero_ps();
                 for _ in 0..rows {
                     over = _mm256_or_ps(over, _mm256_cmp_ps::<_CMP_GT_OQ>(_mm256_maskload_ps(row, live), f));
