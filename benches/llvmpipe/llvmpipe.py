@@ -6,7 +6,7 @@ The issue's targets are a third of llvmpipe's frame times on "a machine of this 
 measured elsewhere. This renders the same scene (the bench scene's two meshes, camera, two
 lights, 1280x720, depth test LESS, no culling, no anti-aliasing, an sRGB framebuffer like
 woven's 8-bit sRGB output) in the four modes of Table 1, written in GLSL from the paper's
-equations and docs/spec's decisions as woven's reference model (`src/fabric/model.rs`) reads
+equations and the spec's decisions, as woven's reference model (`src/fabric/model.rs`) reads
 them, and prints the median frame time over runs of frames, as the issue measured llvmpipe:
 
     python3 benches/llvmpipe/llvmpipe.py [--frames 100] [--runs 3] [--threads 2] [--sittings N]
@@ -16,8 +16,9 @@ With `--sittings N` it alternates with `woven bench --rounds FRAMES --threads TH
 woven's mean frame time by mode, with their median: on a noisy machine, ratios measured side
 by side are the figure to trust.
 
-It needs Debian's Mesa (libegl-mesa0, libgl1-mesa-dri) and PyPI's moderngl and numpy; the
-meshes come from `woven mesh` (built with `cargo build --release`). The shaders compute what
+It needs Debian's Mesa (libegl-mesa0, libgl1-mesa-dri; bookworm-backports has a newer one)
+and PyPI's moderngl and numpy (pillow for `--png`); the meshes come from `woven mesh`, built
+with `cargo build --release`. The shaders compute what
 woven computes per pixel, not its bits: a cost comparison, not a reference. Not run by CI.
 """
 
@@ -449,6 +450,8 @@ def main():
     ap.add_argument("--sittings", type=int, default=0, help="alternate with woven bench this many times")
     ap.add_argument("--png", help="write each mode's last frame as PREFIX-MODE.png")
     args = ap.parse_args()
+    if not os.access(WOVEN, os.X_OK):
+        sys.exit(f"llvmpipe.py: {WOVEN} not found: run `cargo build --release` first")
     # llvmpipe reads its thread count when a context is made.
     os.environ["LP_NUM_THREADS"] = str(args.threads)
     with tempfile.TemporaryDirectory() as tmp:
