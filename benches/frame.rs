@@ -29,7 +29,7 @@ fn scene() -> (Scene, Mesh, RasterConfig) {
     let cfg = RasterConfig {
         width: s.width,
         height: s.height,
-        tile: 64,
+        tile: woven::raster::DEFAULT_TILE,
         cull: s.cull,
     };
     (s, mesh, cfg)

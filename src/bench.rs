@@ -79,7 +79,7 @@ impl<'a> Runner<'a> {
         let cfg = RasterConfig {
             width: scene.width,
             height: scene.height,
-            tile: 64,
+            tile: crate::raster::DEFAULT_TILE,
             cull: scene.cull,
         };
         cfg.validate().map_err(|m| Error::invalid("bench", m))?;

@@ -179,7 +179,7 @@ struct RenderArgs {
     #[arg(long, default_value_t = 0)]
     threads: usize,
     /// Tile side in pixels (even, 8..=4096). The image does not depend on it.
-    #[arg(long, default_value_t = 64)]
+    #[arg(long, default_value_t = woven::raster::DEFAULT_TILE)]
     tile: u32,
     /// Fabric preset (fig7a..fig7d, fig11a, fig11b, silk-satin, cotton-twill, linen-plain, denim),
     /// applied before the --set overrides.

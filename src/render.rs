@@ -31,7 +31,7 @@ impl Default for RenderOptions {
     fn default() -> Self {
         RenderOptions {
             threads: 0,
-            tile: 64,
+            tile: crate::raster::DEFAULT_TILE,
             naive: false,
             simd: Simd::Auto,
         }

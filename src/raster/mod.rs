@@ -201,6 +201,15 @@ pub const MAX_SIDE: u32 = 16384;
 /// Accepted tile sides.
 pub const TILE_RANGE: std::ops::RangeInclusive<u32> = 8..=4096;
 
+/// The tile side that `render`, `bench` and the library's defaults use. The image does not
+/// depend on it; the frame's cost does. 96 pixels, not 64: fewer triangles cross a tile's edge,
+/// so fewer walks, occlusion tests and bin entries are repeated in two tiles (a Gouraud frame
+/// of the bench scene 2.5 M instructions fewer, aniso's 1.2 M), and a 96×96 tile's buffers,
+/// about 190 KiB a worker, still fit a 512 KiB L2. Twenty-fifth pass, on a Zen 3, three sets
+/// of paired sittings at 1 thread: Gouraud 3.9–7.5% faster, the deferred modes 0–3%; tiles of
+/// 48 were slower, of 80 and 128 no better.
+pub const DEFAULT_TILE: u32 = 96;
+
 impl RasterConfig {
     /// Checks the invariants the rasterizer relies on; the message names the offending value.
     pub fn validate(&self) -> Result<(), String> {
