@@ -166,3 +166,29 @@ fn modes_that_need_uvs_refuse_a_mesh_without_them() {
     s.mode = Mode::Phong;
     assert!(render(&s, &mesh, &RenderOptions::default()).is_ok());
 }
+
+/// `meshes/bench-one-light.toml` is the bench scene with the issue-6 scene's one point light:
+/// the bench scene's point light alone, and every other key the bench scene's, so that timing
+/// the two compares one light with two and nothing else.
+#[test]
+fn the_one_light_bench_scene_is_the_bench_scene_with_its_point_light_alone() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("meshes");
+    let bench = Scene::load(&root.join("bench.toml")).unwrap();
+    let one = Scene::load(&root.join("bench-one-light.toml")).unwrap();
+    let points: Vec<_> = bench
+        .lights
+        .iter()
+        .filter(|l| matches!(l, woven::scene::Light::Point { .. }))
+        .cloned()
+        .collect();
+    assert_eq!(bench.lights.len(), 2, "the bench scene has two lights");
+    assert_eq!(one.lights, points, "the one light is the bench scene's point light");
+    assert_eq!(
+        Scene {
+            lights: bench.lights.clone(),
+            ..one
+        },
+        bench,
+        "all else is the bench scene"
+    );
+}

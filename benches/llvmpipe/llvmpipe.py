@@ -10,6 +10,10 @@ equations and the spec's decisions, as woven's reference model (`src/fabric/mode
 them, and prints the median frame time over runs of frames, as the issue measured llvmpipe:
 
     python3 benches/llvmpipe/llvmpipe.py [--frames 100] [--runs 3] [--threads 2] [--sittings N]
+                                         [--one-light]
+
+`--one-light` renders the bench scene with its point light alone, as the issue's scene has one
+(meshes/bench-one-light.toml, which woven's side of `--sittings` then benches).
 
 With `--sittings N` it alternates with `woven bench --rounds FRAMES --threads THREADS` N times
 (which goes first alternating), and prints each sitting's ratio of llvmpipe's frame time to
@@ -44,7 +48,8 @@ TARGET = np.array([0.0, -0.05, 0.0])
 FOV_Y, NEAR, FAR = 40.0, 0.1, 50.0
 BACKGROUND = (0.02, 0.02, 0.025)
 AMBIENT = (0.03, 0.03, 0.035)
-# (is_point, position or direction travelled, colour * intensity)
+# (is_point, position or direction travelled, colour * intensity); `--one-light` keeps the
+# point light alone (meshes/bench-one-light.toml).
 LIGHTS = [
     (False, (-0.3, -0.45, -1.0), (3.2 * 1.0, 3.2 * 0.96, 3.2 * 0.9)),
     (True, (-2.0, 1.0, 2.0), (3.5 * 0.7, 3.5 * 0.8, 3.5 * 1.0)),
@@ -123,9 +128,9 @@ COMMON = """
 const float PI = 3.14159265358979;
 uniform vec3 eye;
 uniform vec3 ambient;
-uniform vec3 light_v[2];      // point: position; directional: the unit direction to it
-uniform vec3 light_e[2];      // radiance
-uniform bool light_point[2];
+uniform vec3 light_v[NLIGHTS];      // point: position; directional: the unit direction to it
+uniform vec3 light_e[NLIGHTS];      // radiance
+uniform bool light_point[NLIGHTS];
 
 void incident(int l, vec3 p, out vec3 dir, out vec3 e) {
     if (light_point[l]) {
@@ -147,7 +152,7 @@ uniform float shininess;
 
 vec3 blinn_phong(vec3 p, vec3 n, vec3 v) {
     vec3 c = ambient * albedo;
-    for (int l = 0; l < 2; l++) {
+    for (int l = 0; l < NLIGHTS; l++) {
         vec3 ld, e;
         incident(l, p, ld, e);
         float ndl = dot(n, ld);
@@ -323,7 +328,7 @@ void main() {
 #endif
 
     vec3 c = ambient * col * ao;
-    for (int l = 0; l < 2; l++) {
+    for (int l = 0; l < NLIGHTS; l++) {
         vec3 ld, e;
         incident(l, pos, ld, e);
         vec3 k1 = to_local * ld;
@@ -364,6 +369,16 @@ UNIFORMS = {
 }
 
 
+def lights(args):
+    """The scene's lights: both, or with `--one-light` the point light alone."""
+    return [light for light in LIGHTS if light[0]] if args.one_light else LIGHTS
+
+
+def uniform_array(values):
+    """A uniform array's value for moderngl, which takes an array of one as its one element."""
+    return values[0] if len(values) == 1 else values
+
+
 def render_times(args, meshes, png=None):
     """llvmpipe's median frame time (ms) by mode over `args.runs` runs of `args.frames`."""
     import moderngl
@@ -379,22 +394,28 @@ def render_times(args, meshes, png=None):
     ctx.depth_func = "<"
     ctx.disable(moderngl.CULL_FACE)
 
+    scene_lights = lights(args)
+
+    def program(vs, fs):
+        n = str(len(scene_lights))
+        return ctx.program(vertex_shader=vs.replace("NLIGHTS", n), fragment_shader=fs.replace("NLIGHTS", n))
+
     programs = {
-        "gouraud": ctx.program(vertex_shader=GOURAUD_VS, fragment_shader=GOURAUD_FS),
-        "phong": ctx.program(vertex_shader=COMMON + VERTEX_PLAIN, fragment_shader=PHONG_FS),
-        "aniso": ctx.program(vertex_shader=COMMON + VERTEX_PLAIN, fragment_shader=FABRIC_FS % {"full": 0}),
-        "fabric": ctx.program(vertex_shader=COMMON + VERTEX_PLAIN, fragment_shader=FABRIC_FS % {"full": 1}),
+        "gouraud": program(GOURAUD_VS, GOURAUD_FS),
+        "phong": program(COMMON + VERTEX_PLAIN, PHONG_FS),
+        "aniso": program(COMMON + VERTEX_PLAIN, FABRIC_FS % {"full": 0}),
+        "fabric": program(COMMON + VERTEX_PLAIN, FABRIC_FS % {"full": 1}),
     }
     values = dict(UNIFORMS, view_proj=tuple(camera().T.flatten()), eye=tuple(EYE), ambient=AMBIENT)
-    light_v = [tuple(v if point else -np.array(v) / np.linalg.norm(v)) for point, v, _ in LIGHTS]
+    light_v = [tuple(v if point else -np.array(v) / np.linalg.norm(v)) for point, v, _ in scene_lights]
     vaos = {}
     for name, prog in programs.items():
         for k, val in values.items():
             if k in prog:
                 prog[k].value = val
-        prog["light_v"].value = light_v
-        prog["light_e"].value = [e for _, _, e in LIGHTS]
-        prog["light_point"].value = [point for point, _, _ in LIGHTS]
+        prog["light_v"].value = uniform_array(light_v)
+        prog["light_e"].value = uniform_array([e for _, _, e in scene_lights])
+        prog["light_point"].value = uniform_array([point for point, _, _ in scene_lights])
         vaos[name] = []
         for data, faces in meshes:
             vbo, ibo = ctx.buffer(data.tobytes()), ctx.buffer(faces.astype("i4").tobytes())
@@ -435,6 +456,8 @@ def woven_times(args):
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "bench.json")
         cmd = [WOVEN, "bench", "--rounds", str(args.frames), "--threads", str(args.threads), "--json", out]
+        if args.one_light:
+            cmd.insert(2, os.path.join(ROOT, "meshes", "bench-one-light.toml"))
         subprocess.run(cmd, check=True, capture_output=True)
         with open(out) as fh:
             table = json.load(fh)["tables"][0]
@@ -449,6 +472,7 @@ def main():
     ap.add_argument("--threads", type=int, default=2, help="LP_NUM_THREADS, and woven's --threads")
     ap.add_argument("--sittings", type=int, default=0, help="alternate with woven bench this many times")
     ap.add_argument("--png", help="write each mode's last frame as PREFIX-MODE.png")
+    ap.add_argument("--one-light", action="store_true", help="the point light alone (meshes/bench-one-light.toml)")
     args = ap.parse_args()
     if not os.access(WOVEN, os.X_OK):
         sys.exit(f"llvmpipe.py: {WOVEN} not found: run `cargo build --release` first")
@@ -464,7 +488,7 @@ def main():
 
     if args.sittings == 0:
         renderer, result = render_times(args, meshes, args.png)
-        print(f"{renderer}: LP_NUM_THREADS={args.threads}, {WIDTH}x{HEIGHT}, {tris} triangles")
+        print(f"{renderer}: LP_NUM_THREADS={args.threads}, {WIDTH}x{HEIGHT}, {tris} triangles, {len(lights(args))} light(s)")
         print(f"median over {args.runs} runs of {args.frames} frames (ms per frame):")
         for m in MODES:
             med, runs = result[m]
@@ -484,7 +508,7 @@ def main():
         sittings.append(({m: lp[m][0] for m in MODES}, wv))
         line = ", ".join(f"{m} {lp[m][0]:.2f} / {wv[m]:.2f}" for m in MODES)
         print(f"sitting {i + 1}: llvmpipe / woven ms: {line}", flush=True)
-    print(f"{renderer}: LP_NUM_THREADS={args.threads}; woven --threads {args.threads}; {WIDTH}x{HEIGHT}, {tris} triangles")
+    print(f"{renderer}: LP_NUM_THREADS={args.threads}; woven --threads {args.threads}; {WIDTH}x{HEIGHT}, {tris} triangles, {len(lights(args))} light(s)")
     print(f"{'mode':8s} {'llvmpipe ms':>11s} {'woven ms':>9s} {'llvmpipe / woven':>17s}  (each sitting's ratio)")
     for m in MODES:
         ratios = [lp[m] / wv[m] for lp, wv in sittings]
