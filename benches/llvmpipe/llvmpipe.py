@@ -374,6 +374,28 @@ def lights(args):
     return [light for light in LIGHTS if light[0]] if args.one_light else LIGHTS
 
 
+def check_lights(args):
+    """Stops with one line if `lights(args)` are not the lights of the scene file woven benches
+    beside them (meshes/bench.toml, or meshes/bench-one-light.toml with `--one-light`)."""
+    import tomllib
+
+    name = "bench-one-light.toml" if args.one_light else "bench.toml"
+    with open(os.path.join(ROOT, "meshes", name), "rb") as fh:
+        scene = tomllib.load(fh)["lights"]
+    want = [
+        (
+            l["kind"] == "point",
+            tuple(l["position"] if l["kind"] == "point" else l["direction"]),
+            tuple(l["intensity"] * c for c in l["color"]),
+        )
+        for l in scene
+    ]
+    got = lights(args)
+    kinds = [point for point, _, _ in got] == [point for point, _, _ in want]
+    if not kinds or not np.allclose([v + e for _, v, e in got], [v + e for _, v, e in want]):
+        sys.exit(f"llvmpipe.py: its lights are not meshes/{name}'s: update LIGHTS")
+
+
 def uniform_array(values):
     """A uniform array's value for moderngl, which takes an array of one as its one element."""
     return values[0] if len(values) == 1 else values
@@ -476,6 +498,7 @@ def main():
     args = ap.parse_args()
     if not os.access(WOVEN, os.X_OK):
         sys.exit(f"llvmpipe.py: {WOVEN} not found: run `cargo build --release` first")
+    check_lights(args)
     # llvmpipe reads its thread count when a context is made.
     os.environ["LP_NUM_THREADS"] = str(args.threads)
     with tempfile.TemporaryDirectory() as tmp:
