@@ -48,12 +48,6 @@ TARGET = np.array([0.0, -0.05, 0.0])
 FOV_Y, NEAR, FAR = 40.0, 0.1, 50.0
 BACKGROUND = (0.02, 0.02, 0.025)
 AMBIENT = (0.03, 0.03, 0.035)
-# (is_point, position or direction travelled, colour * intensity); `--one-light` keeps the
-# point light alone (meshes/bench-one-light.toml).
-LIGHTS = [
-    (False, (-0.3, -0.45, -1.0), (3.2 * 1.0, 3.2 * 0.96, 3.2 * 0.9)),
-    (True, (-2.0, 1.0, 2.0), (3.5 * 0.7, 3.5 * 0.8, 3.5 * 1.0)),
-]
 
 
 def load_obj(path):
@@ -369,20 +363,20 @@ UNIFORMS = {
 }
 
 
+def scene_path(args):
+    """The scene file woven benches: meshes/bench.toml, or with `--one-light`
+    meshes/bench-one-light.toml (the same scene with its point light alone)."""
+    return os.path.join(ROOT, "meshes", "bench-one-light.toml" if args.one_light else "bench.toml")
+
+
 def lights(args):
-    """The scene's lights: both, or with `--one-light` the point light alone."""
-    return [light for light in LIGHTS if light[0]] if args.one_light else LIGHTS
-
-
-def check_lights(args):
-    """Stops with one line if `lights(args)` are not the lights of the scene file woven benches
-    beside them (meshes/bench.toml, or meshes/bench-one-light.toml with `--one-light`)."""
+    """The scene file's lights, read from it so that llvmpipe draws what woven draws:
+    (is_point, position or direction travelled, colour * intensity)."""
     import tomllib
 
-    name = "bench-one-light.toml" if args.one_light else "bench.toml"
-    with open(os.path.join(ROOT, "meshes", name), "rb") as fh:
+    with open(scene_path(args), "rb") as fh:
         scene = tomllib.load(fh)["lights"]
-    want = [
+    return [
         (
             l["kind"] == "point",
             tuple(l["position"] if l["kind"] == "point" else l["direction"]),
@@ -390,10 +384,6 @@ def check_lights(args):
         )
         for l in scene
     ]
-    got = lights(args)
-    kinds = [point for point, _, _ in got] == [point for point, _, _ in want]
-    if not kinds or not np.allclose([v + e for _, v, e in got], [v + e for _, v, e in want]):
-        sys.exit(f"llvmpipe.py: its lights are not meshes/{name}'s: update LIGHTS")
 
 
 def uniform_array(values):
@@ -477,9 +467,8 @@ def woven_times(args):
     """woven's mean frame time (ms) by mode, `woven bench --rounds FRAMES --threads THREADS`."""
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "bench.json")
-        cmd = [WOVEN, "bench", "--rounds", str(args.frames), "--threads", str(args.threads), "--json", out]
-        if args.one_light:
-            cmd.insert(2, os.path.join(ROOT, "meshes", "bench-one-light.toml"))
+        cmd = [WOVEN, "bench", scene_path(args), "--rounds", str(args.frames), "--threads", str(args.threads)]
+        cmd += ["--json", out]
         subprocess.run(cmd, check=True, capture_output=True)
         with open(out) as fh:
             table = json.load(fh)["tables"][0]
@@ -498,7 +487,6 @@ def main():
     args = ap.parse_args()
     if not os.access(WOVEN, os.X_OK):
         sys.exit(f"llvmpipe.py: {WOVEN} not found: run `cargo build --release` first")
-    check_lights(args)
     # llvmpipe reads its thread count when a context is made.
     os.environ["LP_NUM_THREADS"] = str(args.threads)
     with tempfile.TemporaryDirectory() as tmp:
