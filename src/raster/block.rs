@@ -98,10 +98,10 @@ mod avx2 {
     use super::{TileRect, Triangle};
     use core::arch::x86_64::{
         __m256, __m256i, _CMP_LT_OQ, _mm_loadu_ps, _mm_storeu_ps, _mm256_add_epi32, _mm256_add_ps, _mm256_and_si256,
-        _mm256_blendv_ps, _mm256_castps256_ps128, _mm256_castsi256_ps, _mm256_cmp_ps, _mm256_cmpeq_epi32,
-        _mm256_cvtepi32_ps, _mm256_div_ps, _mm256_extractf128_ps, _mm256_movemask_ps, _mm256_mul_ps, _mm256_or_si256,
-        _mm256_set_epi32, _mm256_set_m128, _mm256_set1_epi32, _mm256_set1_ps, _mm256_setzero_si256, _mm256_shuffle_ps,
-        _mm256_sub_epi32, _mm256_unpackhi_ps, _mm256_unpacklo_ps,
+        _mm256_andnot_ps, _mm256_blendv_ps, _mm256_castps256_ps128, _mm256_castsi256_ps, _mm256_cmp_ps,
+        _mm256_cmpeq_epi32, _mm256_cvtepi32_ps, _mm256_div_ps, _mm256_extractf128_ps, _mm256_movemask_ps,
+        _mm256_mul_ps, _mm256_or_si256, _mm256_set_epi32, _mm256_set_m128, _mm256_set1_epi32, _mm256_set1_ps,
+        _mm256_setzero_si256, _mm256_shuffle_ps, _mm256_sub_epi32, _mm256_unpackhi_ps, _mm256_unpacklo_ps,
     };
     use glam::Vec3;
 
@@ -328,12 +328,33 @@ mod avx2 {
         /// 2.6–4.1% faster at 1 thread).
         const EMPTY_BLOCKS: bool = true;
 
+        /// The lanes to write are found in vector registers, not from `mask`: a lane is
+        /// inside where no biased edge value has its sign bit (`mask`'s test), and
+        /// `blendvps` reads only a lane's sign bit, so inside-and-nearer is one `andn` of
+        /// the edges' OR and the comparison. Through `mask`'s bits it was two `movmskps` and
+        /// a broadcast and compare back into lanes (`less`), a third of a block.
+        ///
+        /// So the lanes past the tile's right or bottom edge that `mask` leaves out are
+        /// tested and written too. They lie in the buffers' padding, which nothing reads: a
+        /// block starts at an even column, and every row holds three pixels past its last
+        /// even one, every window an even number of rows (`target::Buffers`); the occlusion
+        /// test, the shading pass and the resolve read the tile's own pixels only.
         #[inline(always)]
-        unsafe fn block(&mut self, w: &Blocks, e: &[__m256i; 3], i: usize, stride: usize, mask: u32) {
+        unsafe fn block(&mut self, w: &Blocks, e: &[__m256i; 3], i: usize, stride: usize, _: u32) {
             // SAFETY: the four values at `i` and at `i + stride` of both buffers, in bounds by
             // the caller's promise.
             unsafe {
-                let (_, keep) = less(self.depth, i, stride, w.depths(e).1, mask);
+                let (top, bottom) = (self.depth.add(i), self.depth.add(i + stride));
+                let old = _mm256_set_m128(_mm_loadu_ps(bottom), _mm_loadu_ps(top));
+                let z = w.depths(e).1;
+                // `_CMP_LT_OQ`: the ordered `<`, false for NaN, like Rust's and `cmpltps`.
+                let nearer = _mm256_cmp_ps::<_CMP_LT_OQ>(z, old);
+                let [e0, e1, e2] = *e;
+                let outside = _mm256_castsi256_ps(_mm256_or_si256(_mm256_or_si256(e0, e1), e2));
+                let keep = _mm256_andnot_ps(outside, nearer);
+                let new = _mm256_blendv_ps(old, z, keep);
+                _mm_storeu_ps(top, _mm256_castps256_ps128(new));
+                _mm_storeu_ps(bottom, _mm256_extractf128_ps::<1>(new));
                 // The ids' bits as floats: a blend moves bits, whatever they mean.
                 blend_rows(
                     self.ids.add(i).cast::<f32>(),
