@@ -94,14 +94,16 @@ pub fn colors(
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::super::fragment::Target;
-    use super::super::step;
     use super::{TileRect, Triangle};
     use core::arch::x86_64::{
-        __m256, __m256i, _CMP_LT_OQ, _mm_loadu_ps, _mm_storeu_ps, _mm256_add_epi32, _mm256_add_ps, _mm256_and_si256,
-        _mm256_andnot_ps, _mm256_blendv_ps, _mm256_castps256_ps128, _mm256_castsi256_ps, _mm256_cmp_ps,
-        _mm256_cmpeq_epi32, _mm256_cvtepi32_ps, _mm256_div_ps, _mm256_extractf128_ps, _mm256_movemask_ps,
-        _mm256_mul_ps, _mm256_or_si256, _mm256_set_epi32, _mm256_set_m128, _mm256_set1_epi32, _mm256_set1_ps,
-        _mm256_setzero_si256, _mm256_shuffle_ps, _mm256_sub_epi32, _mm256_unpackhi_ps, _mm256_unpacklo_ps,
+        __m128i, __m256, __m256i, _CMP_LT_OQ, _mm_loadu_ps, _mm_loadu_si128, _mm_storeu_ps, _mm256_add_epi32,
+        _mm256_add_epi64, _mm256_add_ps, _mm256_and_si256, _mm256_andnot_ps, _mm256_blendv_ps, _mm256_castps256_ps128,
+        _mm256_castsi256_ps, _mm256_cmp_ps, _mm256_cmpgt_epi64, _mm256_cvtepi32_ps, _mm256_div_ps,
+        _mm256_extractf128_ps, _mm256_movemask_ps, _mm256_mul_epi32, _mm256_mul_ps, _mm256_or_si256,
+        _mm256_permutevar8x32_epi32, _mm256_set_epi32, _mm256_set_m128, _mm256_set_m128i, _mm256_set1_epi32,
+        _mm256_set1_epi64x, _mm256_set1_ps, _mm256_setzero_si256, _mm256_shuffle_ps, _mm256_slli_epi32,
+        _mm256_slli_epi64, _mm256_srli_epi64, _mm256_sub_epi32, _mm256_sub_epi64, _mm256_testz_si256,
+        _mm256_unpackhi_epi64, _mm256_unpackhi_ps, _mm256_unpacklo_epi64, _mm256_unpacklo_ps,
     };
     use glam::Vec3;
 
@@ -124,50 +126,102 @@ mod avx2 {
     }
 
     impl Blocks {
+        /// The constants of a walk of `tri` whose first block's top-left pixel is `(x0, y0)`
+        /// and last `(last_x, last_y)`, with each edge's lanes at its first block; `None` where
+        /// a lane the walk reads does not fit in `i32`: `step::fits_i32` of `[x0, y0,
+        /// last_x + 3, last_y + 1]`, which the tests hold it to.
+        ///
+        /// All in vector registers, the three edges at once. An edge's values at the corners
+        /// are `E`, `E + A`, `E + B` and `E + A + B` (`E` the top-left one, `A` the change
+        /// across, `B` down), so the least is `E` plus the negative ones of `A` and `B` and the
+        /// greatest `E` plus the positive ones; they are `i64`, from `vpmuldq`'s products of
+        /// `i32`s. The steps and offsets then come from the same registers, each edge's
+        /// broadcast with one `vpermd`. Done in scalars (the corners one by one, each step and
+        /// offset made and broadcast on its own), a forward walk's set-up took 436
+        /// instructions and a visibility walk's 383; 278 and 225 now (callgrind,
+        /// twenty-seventh pass).
         #[inline(always)]
-        fn new(tri: &Triangle) -> Blocks {
+        fn new(tri: &Triangle, [x0, y0, last_x, last_y]: [i32; 4]) -> Option<(Blocks, [__m256i; 3])> {
             let bias = tri.bias.map(i32::from);
-            // The offsets and steps wrap modulo 2^32 as in `step::Stepper32`: wherever a
-            // lane's true value fits in `i32`, which the caller checked for every lane the walk
-            // reads, the wrapped sum is that value.
-            // Lane `l` is `dx·a + dy·b` with `dx = l % 4 = (l & 1) + 2·(l >> 1 & 1)` and
-            // `dy = l / 4`: `a`, `2a` and `b` each masked onto the lanes that take them. A
-            // plain loop: a closure here, left out of line, would lose this function's AVX2.
-            let mut lanes = [unsafe { _mm256_setzero_si256() }; 3];
-            for (i, lane) in lanes.iter_mut().enumerate() {
-                let (a, b) = (tri.edges[i].a() as i32, tri.edges[i].b() as i32);
-                *lane = unsafe {
-                    let one_a = _mm256_and_si256(_mm256_set1_epi32(a), _mm256_set_epi32(-1, 0, -1, 0, -1, 0, -1, 0));
-                    let two_a = _mm256_and_si256(
-                        _mm256_set1_epi32(a.wrapping_mul(2)),
-                        _mm256_set_epi32(-1, -1, 0, 0, -1, -1, 0, 0),
-                    );
-                    let one_b = _mm256_and_si256(_mm256_set1_epi32(b), _mm256_set_epi32(-1, -1, -1, -1, 0, 0, 0, 0));
-                    _mm256_add_epi32(
-                        _mm256_add_epi32(one_a, two_a),
-                        _mm256_add_epi32(one_b, _mm256_set1_epi32(bias[i])),
-                    )
-                };
-            }
             unsafe {
-                Blocks {
-                    lanes,
+                let (first, last) = (
+                    _mm256_set_m128i(edge(tri, 1), edge(tri, 0)),
+                    _mm256_set_m128i(edge(tri, 2), edge(tri, 2)),
+                );
+                // Four `i64` lanes, of the edges 0, 2, 1 and 2 again: `c`; `da` in the low half
+                // and `db` in the high half of each lane (`vpmuldq` reads the low halves).
+                let c = _mm256_unpacklo_epi64(first, last);
+                let da = _mm256_unpackhi_epi64(first, last);
+                let db = _mm256_srli_epi64::<32>(da);
+                // `Edge::at`: `a·x + b·y + c` with `a = 256·da` and `b = 256·db`.
+                let at = _mm256_add_epi64(
+                    _mm256_slli_epi64::<8>(_mm256_add_epi64(
+                        _mm256_mul_epi32(da, wide(x0)),
+                        _mm256_mul_epi32(db, wide(y0)),
+                    )),
+                    c,
+                );
+                let across = _mm256_slli_epi64::<8>(_mm256_mul_epi32(da, wide(last_x + 3 - x0)));
+                let down = _mm256_slli_epi64::<8>(_mm256_mul_epi32(db, wide(last_y + 1 - y0)));
+                let zero = _mm256_setzero_si256();
+                let (across_neg, down_neg) = (
+                    _mm256_and_si256(across, _mm256_cmpgt_epi64(zero, across)),
+                    _mm256_and_si256(down, _mm256_cmpgt_epi64(zero, down)),
+                );
+                let least = _mm256_add_epi64(_mm256_add_epi64(at, across_neg), down_neg);
+                let greatest = _mm256_add_epi64(
+                    _mm256_add_epi64(at, _mm256_sub_epi64(across, across_neg)),
+                    _mm256_sub_epi64(down, down_neg),
+                );
+                // `step::fits_i32`'s range, `(i32::MIN, i32::MAX]`.
+                let out = _mm256_or_si256(
+                    _mm256_cmpgt_epi64(wide(i32::MIN + 1), least),
+                    _mm256_cmpgt_epi64(greatest, wide(i32::MAX)),
+                );
+                if _mm256_testz_si256(out, out) == 0 {
+                    return None;
+                }
+                // As `i32` lanes, `da` is lane 0, 4, 2 of `da` for the edges 0, 1, 2, `db` the
+                // lane after it, and the low half of `at` in the same lane as `da`. The
+                // offsets and steps wrap modulo 2^32 as in `step::Stepper32`: wherever a lane's
+                // true value fits in `i32`, which was just checked for every lane the walk
+                // reads, the wrapped sum is that value.
+                let mut w = Blocks {
+                    lanes: [zero; 3],
                     bias: bias.map(|b| _mm256_set1_epi32(b)),
-                    right: tri.edges.map(|e| _mm256_set1_epi32((4 * e.a()) as i32)),
-                    down: tri.edges.map(|e| _mm256_set1_epi32((2 * e.b()) as i32)),
+                    right: [zero; 3],
+                    down: [zero; 3],
                     inv_area: _mm256_set1_ps(tri.inv_area),
                     z: tri.z.map(|z| _mm256_set1_ps(z)),
+                };
+                let mut row = [zero; 3];
+                // A plain loop, and functions for `wide` and `lane`: a closure here, left out of
+                // line, would lose this function's AVX2.
+                for j in 0..3 {
+                    let k = [0, 4, 2][j];
+                    let a = _mm256_slli_epi32::<8>(lane(da, k));
+                    let b = _mm256_slli_epi32::<8>(lane(da, k + 1));
+                    // Lane `l` is `dx·a + dy·b` with `dx = l % 4 = (l & 1) + 2·(l >> 1 & 1)`
+                    // and `dy = l / 4`: `a`, `2a` and `b` each masked onto the lanes that take
+                    // them.
+                    let one_a = _mm256_and_si256(a, _mm256_set_epi32(-1, 0, -1, 0, -1, 0, -1, 0));
+                    let two_a =
+                        _mm256_and_si256(_mm256_slli_epi32::<1>(a), _mm256_set_epi32(-1, -1, 0, 0, -1, -1, 0, 0));
+                    let one_b = _mm256_and_si256(b, _mm256_set_epi32(-1, -1, -1, -1, 0, 0, 0, 0));
+                    w.lanes[j] = _mm256_add_epi32(_mm256_add_epi32(one_a, two_a), _mm256_add_epi32(one_b, w.bias[j]));
+                    w.right[j] = _mm256_slli_epi32::<2>(a);
+                    w.down[j] = _mm256_slli_epi32::<1>(b);
+                    row[j] = _mm256_add_epi32(lane(at, k), w.lanes[j]);
                 }
+                Some((w, row))
             }
         }
 
         /// The lanes inside the triangle: every biased edge value `≥ 0`, so no sign bit in
-        /// their OR.
+        /// their OR ([`outside`]).
         #[inline(always)]
         fn mask(&self, e: &[__m256i; 3]) -> u32 {
-            let [e0, e1, e2] = *e;
-            let out = unsafe { _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_or_si256(_mm256_or_si256(e0, e1), e2))) };
-            !out as u32 & 0xff
+            !unsafe { _mm256_movemask_ps(outside(e)) } as u32 & 0xff
         }
 
         /// Each lane's screen-space barycentrics, `bi = float(ei)·inv_area`, and depth,
@@ -181,6 +235,26 @@ mod avx2 {
             let term = |j: usize| unsafe { _mm256_mul_ps(b[j], self.z[j]) };
             (b, unsafe { _mm256_add_ps(_mm256_add_ps(term(0), term(1)), term(2)) })
         }
+    }
+
+    /// Edge `j` of `tri` as its 16 bytes (`Triangle`'s layout assertions): `c` (low, high),
+    /// `da`, `db`.
+    #[inline(always)]
+    fn edge(tri: &Triangle, j: usize) -> __m128i {
+        // SAFETY: sixteen bytes inside `tri.edges`.
+        unsafe { _mm_loadu_si128(tri.edges[j..].as_ptr().cast::<__m128i>()) }
+    }
+
+    /// `v` in every `i64` lane.
+    #[inline(always)]
+    fn wide(v: i32) -> __m256i {
+        unsafe { _mm256_set1_epi64x(i64::from(v)) }
+    }
+
+    /// `i32` lane `k` of `v` in every lane.
+    #[inline(always)]
+    fn lane(v: __m256i, k: i32) -> __m256i {
+        unsafe { _mm256_permutevar8x32_epi32(v, _mm256_set1_epi32(k)) }
     }
 
     #[inline(always)]
@@ -222,9 +296,9 @@ mod avx2 {
         // The lanes the walk reads: up to its last block's right column and bottom row (the
         // steps past them wrap harmlessly, unread).
         let (last_x, last_y) = (x0 + (x1 - x0) / 4 * 4, y1 & !1);
-        if !step::fits_i32(tri, [x0, y0, last_x + 3, last_y + 1]) {
+        let Some((w, mut row)) = Blocks::new(tri, [x0, y0, last_x, last_y]) else {
             return false;
-        }
+        };
         // Only a row's last block can reach past the tile's right edge (into the next tile, or
         // past an odd frame's edge), and only the last row of blocks past its bottom edge: their
         // masks are made once, not per block.
@@ -241,10 +315,6 @@ mod avx2 {
         assert!(x0 >= target.x0 && y0 >= target.y0, "a walk starts inside its tile");
         let (mut row_i, end) = (target.index(x0, y0), target.index(last_x, last_y) + stride + 4);
         assert!(end <= len, "a walk ends inside its tile");
-        let w = Blocks::new(tri);
-        let mut row: [__m256i; 3] = core::array::from_fn(|i| unsafe {
-            _mm256_add_epi32(_mm256_set1_epi32(tri.edges[i].at(x0, y0) as i32), w.lanes[i])
-        });
         let mut y = y0;
         loop {
             let rows = if y < last_y { 0xff } else { bottom };
@@ -274,28 +344,41 @@ mod avx2 {
         true
     }
 
-    /// The LESS test of a block's covered lanes (`mask`) whose top-left pixel is at buffer
-    /// index `i`, storing the depth of the lanes that pass: those lanes (bits), and as a mask
-    /// of whole lanes.
+    /// The OR of a block's biased edge values, as floats: a lane's sign bit is set where the
+    /// lane is outside the triangle, which is all that `blendvps` reads of a mask.
+    #[inline(always)]
+    fn outside(e: &[__m256i; 3]) -> __m256 {
+        let [e0, e1, e2] = *e;
+        unsafe { _mm256_castsi256_ps(_mm256_or_si256(_mm256_or_si256(e0, e1), e2)) }
+    }
+
+    /// The LESS test of a block whose top-left pixel is at buffer index `i` and whose lanes'
+    /// edge values are `e`, storing the depth of each lane inside the triangle that passes:
+    /// those lanes, as a blend mask (the sign bit of each lane).
+    ///
+    /// Inside-and-nearer is one `andn` of the edges' OR ([`outside`]) with the comparison.
+    /// Through the bits of a coverage mask, it was two `movmskps` and a broadcast and compare
+    /// back into lanes, a third of a visibility block. So the lanes past the tile's right or
+    /// bottom edge, which a walk's coverage masks leave out, are tested and written too. They
+    /// lie in the buffers' padding, which nothing reads: a block starts at an even column,
+    /// every row holds three pixels past its last even one and every window an even number
+    /// of rows (`target::Buffers`), and the occlusion test, the shading pass and the resolve
+    /// read the tile's own pixels only. What counts pixels takes the mask's bits of the
+    /// lanes (`Colors`).
     ///
     /// SAFETY: `depth` must hold four values from `i` and from `i + stride`.
     #[inline(always)]
-    unsafe fn less(depth: *mut f32, i: usize, stride: usize, z: __m256, mask: u32) -> (u32, __m256) {
+    unsafe fn less(depth: *mut f32, i: usize, stride: usize, z: __m256, e: &[__m256i; 3]) -> __m256 {
         // SAFETY: the four values at `i` and at `i + stride`, in bounds by the caller's promise.
         unsafe {
             let (top, bottom) = (depth.add(i), depth.add(i + stride));
             let old = _mm256_set_m128(_mm_loadu_ps(bottom), _mm_loadu_ps(top));
-            let bit = _mm256_set_epi32(128, 64, 32, 16, 8, 4, 2, 1);
             // `_CMP_LT_OQ`: the ordered `<`, false for NaN, like Rust's and `cmpltps`.
-            let pass = mask & _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(z, old)) as u32;
-            let keep = _mm256_castsi256_ps(_mm256_cmpeq_epi32(
-                _mm256_and_si256(_mm256_set1_epi32(pass as i32), bit),
-                bit,
-            ));
+            let keep = _mm256_andnot_ps(outside(e), _mm256_cmp_ps::<_CMP_LT_OQ>(z, old));
             let new = _mm256_blendv_ps(old, z, keep);
             _mm_storeu_ps(top, _mm256_castps256_ps128(new));
             _mm_storeu_ps(bottom, _mm256_extractf128_ps::<1>(new));
-            (pass, keep)
+            keep
         }
     }
 
@@ -328,33 +411,13 @@ mod avx2 {
         /// 2.6–4.1% faster at 1 thread).
         const EMPTY_BLOCKS: bool = true;
 
-        /// The lanes to write are found in vector registers, not from `mask`: a lane is
-        /// inside where no biased edge value has its sign bit (`mask`'s test), and
-        /// `blendvps` reads only a lane's sign bit, so inside-and-nearer is one `andn` of
-        /// the edges' OR and the comparison. Through `mask`'s bits it was two `movmskps` and
-        /// a broadcast and compare back into lanes (`less`), a third of a block.
-        ///
-        /// So the lanes past the tile's right or bottom edge that `mask` leaves out are
-        /// tested and written too. They lie in the buffers' padding, which nothing reads: a
-        /// block starts at an even column, and every row holds three pixels past its last
-        /// even one, every window an even number of rows (`target::Buffers`); the occlusion
-        /// test, the shading pass and the resolve read the tile's own pixels only.
+        /// `mask` is not read: [`less`] finds the lanes from `e`.
         #[inline(always)]
         unsafe fn block(&mut self, w: &Blocks, e: &[__m256i; 3], i: usize, stride: usize, _: u32) {
             // SAFETY: the four values at `i` and at `i + stride` of both buffers, in bounds by
             // the caller's promise.
             unsafe {
-                let (top, bottom) = (self.depth.add(i), self.depth.add(i + stride));
-                let old = _mm256_set_m128(_mm_loadu_ps(bottom), _mm_loadu_ps(top));
-                let z = w.depths(e).1;
-                // `_CMP_LT_OQ`: the ordered `<`, false for NaN, like Rust's and `cmpltps`.
-                let nearer = _mm256_cmp_ps::<_CMP_LT_OQ>(z, old);
-                let [e0, e1, e2] = *e;
-                let outside = _mm256_castsi256_ps(_mm256_or_si256(_mm256_or_si256(e0, e1), e2));
-                let keep = _mm256_andnot_ps(outside, nearer);
-                let new = _mm256_blendv_ps(old, z, keep);
-                _mm_storeu_ps(top, _mm256_castps256_ps128(new));
-                _mm_storeu_ps(bottom, _mm256_extractf128_ps::<1>(new));
+                let keep = less(self.depth, i, stride, w.depths(e).1, e);
                 // The ids' bits as floats: a blend moves bits, whatever they mean.
                 blend_rows(
                     self.ids.add(i).cast::<f32>(),
@@ -484,7 +547,9 @@ mod avx2 {
             // on the Intel Xeon of the seventeenth pass the blend was about 6% slower.
             unsafe {
                 let (b, z) = w.depths(e);
-                let (pass, keep) = less(self.depth, i, stride, z, mask);
+                let keep = less(self.depth, i, stride, z, e);
+                // The lanes written that are the tile's own (`less`).
+                let pass = _mm256_movemask_ps(keep) as u32 & mask;
                 if pass == 0 {
                     return;
                 }
@@ -518,5 +583,78 @@ mod avx2 {
             written: 0,
         };
         walk(tri, rect, bounds, target, len, &mut sink).then_some(sink.written)
+    }
+
+    #[cfg(test)]
+    mod tests {
+        use super::super::super::step::fits_i32;
+        use super::*;
+        use crate::math::xorshift::XorShift32;
+        use core::arch::x86_64::_mm256_storeu_si256;
+
+        fn lanes(v: __m256i) -> [i32; 8] {
+            let mut out = [0; 8];
+            // SAFETY: eight `i32`.
+            unsafe { _mm256_storeu_si256(out.as_mut_ptr().cast(), v) };
+            out
+        }
+
+        /// A walk's constants, in vector registers, are their definitions: it refuses
+        /// exactly the walks `fits_i32` refuses (on triangles and walks whose values straddle
+        /// `i32`, a third of them moved so that one edge's least or greatest value sits at
+        /// either side of a bound), and every other walk's lanes at its first block, offsets,
+        /// steps and biases are the edge functions' values.
+        #[test]
+        fn walk_constants_are_the_edge_functions() {
+            if !std::is_x86_feature_detected!("avx2") {
+                return;
+            }
+            let mut rng = XorShift32(0xb10c_5e70);
+            let mut seen = [0; 2];
+            for case in 0..20_000 {
+                let scale = [1 << 8, 1 << 12, 1 << 16, 1 << 19, 1 << 22][case % 5];
+                let mut p = || {
+                    let r = |rng: &mut XorShift32| (rng.bits() % (2 * scale as u32)) as i64 - scale;
+                    [r(&mut rng), r(&mut rng)]
+                };
+                let mut tri = Triangle::for_test([p(), p(), p()]);
+                let mut c = |m: u32| (rng.bits() % m) as i32 - (m / 2) as i32;
+                let (x0, y0) = (c(4096) & !1, c(4096) & !1);
+                let (last_x, last_y) = (x0 + 4 * c(8).abs(), y0 + 2 * c(8).abs());
+                let reach = [x0, y0, last_x + 3, last_y + 1];
+                if case % 3 == 0 {
+                    let e = &mut tri.edges[case / 3 % 3];
+                    let values = (y0..=reach[3]).flat_map(|y| (x0..=reach[2]).map(move |x| (x, y)));
+                    let (least, greatest) = values.fold((i64::MAX, i64::MIN), |(l, g), (x, y)| {
+                        (l.min(e.at(x, y)), g.max(e.at(x, y)))
+                    });
+                    let (min, max) = (i64::from(i32::MIN), i64::from(i32::MAX));
+                    e.c += [min - least, min + 1 - least, max - greatest, max + 1 - greatest][case / 9 % 4];
+                }
+                // SAFETY: this CPU has AVX2 (checked above).
+                let got = unsafe { constants(&tri, [x0, y0, last_x, last_y]) };
+                let fits = fits_i32(&tri, reach);
+                assert_eq!(got.is_some(), fits, "case {case}");
+                seen[usize::from(fits)] += 1;
+                let Some((w, row)) = got else { continue };
+                for (j, e) in tri.edges.iter().enumerate() {
+                    let bias = i32::from(tri.bias[j]);
+                    let offset = |l: usize| (e.at(x0 + l as i32 % 4, y0 + l as i32 / 4) - e.at(x0, y0)) as i32 + bias;
+                    let value = |l: usize| e.at(x0 + l as i32 % 4, y0 + l as i32 / 4) as i32 + bias;
+                    assert_eq!(lanes(w.lanes[j]), core::array::from_fn(offset), "case {case}, edge {j}");
+                    assert_eq!(lanes(row[j]), core::array::from_fn(value), "case {case}, edge {j}");
+                    assert_eq!(lanes(w.right[j]), [(4 * e.a()) as i32; 8], "case {case}, edge {j}");
+                    assert_eq!(lanes(w.down[j]), [(2 * e.b()) as i32; 8], "case {case}, edge {j}");
+                    assert_eq!(lanes(w.bias[j]), [bias; 8], "case {case}, edge {j}");
+                }
+            }
+            assert!(seen[0] > 1000 && seen[1] > 1000, "fitting and not: {seen:?}");
+        }
+
+        /// [`Blocks::new`] compiled with AVX2, for the test.
+        #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+        fn constants(tri: &Triangle, walk: [i32; 4]) -> Option<(Blocks, [__m256i; 3])> {
+            Blocks::new(tri, walk)
+        }
     }
 }
