@@ -80,9 +80,47 @@ impl Buffers {
 /// `depth[i]` is still [`DEPTH_CLEAR`]. One comparison per depth folded into a mask, which
 /// LLVM does in vector registers, where a test per pixel was a load and a branch each: the
 /// resolve and the deferred shading pass skip the background a run at a time.
+///
+/// Whole runs (the resolve's [`RUN`], the shading pass's 32) take [`cleared_run`]. Folded
+/// over a slice, LLVM made the resolve's runs a loop with a variable shift a step: 40 of the
+/// 96 instructions a Gouraud frame's resolve spends on a run.
 #[inline(always)]
 pub fn cleared(depth: &[f32]) -> u32 {
     debug_assert!(depth.len() <= 32);
+    if let Ok(run) = <&[f32; 32]>::try_from(depth) {
+        return cleared_run(run);
+    }
+    if let Ok(run) = <&[f32; RUN]>::try_from(depth) {
+        return cleared_run(run);
+    }
+    cleared_in(depth)
+}
+
+/// [`cleared`] of a whole run, written out in SSE2 (the baseline of every x86-64): a compare
+/// and a `movmskps` per four depths. The fold of [`cleared_in`] over an array of known
+/// length, which the compiler could unroll, came out as shuffles and a dozen single-bit
+/// moves.
+#[inline(always)]
+fn cleared_run<const N: usize>(depth: &[f32; N]) -> u32 {
+    const { assert!(N % 4 == 0 && N <= 32) };
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    {
+        use core::arch::x86_64::{_mm_cmpeq_ps, _mm_loadu_ps, _mm_movemask_ps, _mm_set1_ps};
+        let mut m = 0;
+        for j in 0..N / 4 {
+            // SAFETY: SSE2 is enabled for the whole build; the load reads `depth[4j..4j + 4]`.
+            let clear = unsafe { _mm_cmpeq_ps(_mm_loadu_ps(depth.as_ptr().add(4 * j)), _mm_set1_ps(DEPTH_CLEAR)) };
+            m |= (unsafe { _mm_movemask_ps(clear) } as u32) << (4 * j);
+        }
+        m
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+    cleared_in(depth)
+}
+
+/// [`cleared`] of a slice, or of an array inlined as one.
+#[inline(always)]
+fn cleared_in(depth: &[f32]) -> u32 {
     let clear = |d: f32| u32::from(d == DEPTH_CLEAR);
     let quads = depth.chunks_exact(4);
     let (rest, whole) = (quads.remainder(), 4 * quads.len());
