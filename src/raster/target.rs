@@ -81,9 +81,9 @@ impl Buffers {
 /// LLVM does in vector registers, where a test per pixel was a load and a branch each: the
 /// resolve and the deferred shading pass skip the background a run at a time.
 ///
-/// Whole runs (the resolve's [`RUN`], the shading pass's 32) take [`cleared_run`]. Folded
+/// Whole runs (the resolve's `RUN` of 16, the shading pass's 32) take `cleared_run`. Folded
 /// over a slice, LLVM made the resolve's runs a loop with a variable shift a step: 40 of the
-/// 96 instructions a Gouraud frame's resolve spends on a run.
+/// 96 instructions a Gouraud frame's resolve spent on a run.
 #[inline(always)]
 pub fn cleared(depth: &[f32]) -> u32 {
     debug_assert!(depth.len() <= 32);
