@@ -187,14 +187,17 @@ fn resolve_row_srgb<S: Shader>(shader: &S, src: &mut [Vec3], unwritten: Option<(
     }
     let flat: &[f32] = bytemuck::cast_slice(src);
     assert_eq!(flat.len(), dst.len(), "one byte per channel");
-    let (runs, rest) = flat.as_chunks::<{ 3 * RUN }>();
-    let (out, out_rest) = dst.as_chunks_mut::<{ 3 * RUN }>();
     let depth_at = |k: usize, n: usize| unwritten.map(|(depth, clear)| (&depth[k * RUN..][..n], clear));
-    for (k, (run, out)) in runs.iter().zip(out).enumerate() {
+    let (mut runs, mut out) = (flat.chunks_exact(3 * RUN), dst.chunks_exact_mut(3 * RUN));
+    let whole = runs.len();
+    for (k, (run, out)) in (&mut runs).zip(&mut out).enumerate() {
+        // Chunks of exactly `3 · RUN`: the conversions cannot fail.
+        let (run, out): (&[f32; 3 * RUN], &mut [u8; 3 * RUN]) = (run.try_into().unwrap(), out.try_into().unwrap());
         resolve_run(isa, run, out, depth_at(k, RUN));
     }
+    let (rest, out_rest) = (runs.remainder(), out.into_remainder());
     if !rest.is_empty() {
-        resolve_run(isa, rest, out_rest, depth_at(runs.len(), rest.len() / 3));
+        resolve_run(isa, rest, out_rest, depth_at(whole, rest.len() / 3));
     }
 }
 
