@@ -207,8 +207,9 @@ fn kernel<S: Shader<Vertex = woven::mesh::Vertex>>(c: &mut Criterion, name: &str
         b.iter(|| {
             let mut acc = glam::Vec3::ZERO;
             for p in &batches {
-                for c in shader.pixels(p, u32::MAX >> (32 - BATCH)) {
-                    acc += c;
+                let c = shader.pixels(p, u32::MAX >> (32 - BATCH));
+                for i in 0..BATCH {
+                    acc += c.lane(i);
                 }
             }
             black_box(acc)

@@ -42,6 +42,7 @@ pub mod vertex;
 pub use fragment::{Fragment, Pixels};
 pub use vertex::ClipVertex;
 
+use crate::math::lanes::V3;
 use glam::Vec3;
 
 /// Most per-vertex outputs a shader may interpolate. Fixed so that vertices, quads and clipped
@@ -153,11 +154,17 @@ pub trait Shader: Sync {
         })
     }
     /// Colours of a deferred tile's batch of visible pixels in lanes ([`Pixels`]; bit `i` of
-    /// `mask` set for the pixels to shade): what the deferred tiles call. The default shades
-    /// each pixel as its quad through [`Shader::fragments`]; a shader with SIMD lanes may
-    /// read the lanes directly instead, each lane equal to [`Shader::fragment`] bit for bit.
-    fn pixels<const N: usize>(&self, p: &Pixels<N>, mask: u32) -> [Vec3; N] {
-        fragment::pixels_as_fragments(self, p, mask)
+    /// `mask` set for the pixels to shade), as lanes of their own: what the deferred tiles
+    /// call, which read the lanes of `mask` only. The default shades each pixel as its quad
+    /// through [`Shader::fragments`]; a shader with SIMD lanes may read the lanes directly
+    /// instead, each lane equal to [`Shader::fragment`] bit for bit.
+    ///
+    /// In lanes, not as a `Vec3` a pixel, because a shader's lanes are its colours as they
+    /// are: the tile writes them into its colour buffer eight at a time
+    /// ([`target::write_colors`]), where a `[Vec3; N]` was built lane by lane and copied out a
+    /// pixel at a time.
+    fn pixels<const N: usize>(&self, p: &Pixels<N>, mask: u32) -> V3<N> {
+        V3::from_vecs(fragment::pixels_as_fragments(self, p, mask))
     }
     /// The colour buffer's initial value.
     fn clear_color(&self) -> Vec3;

@@ -3,6 +3,7 @@
 use super::fragment::Target;
 use super::{Encoding, Shader};
 use crate::color;
+use crate::math::lanes::V3;
 use glam::Vec3;
 
 /// The depth buffer's initial value. Clipping already keeps `z/w ≤ 1`, so clearing to +∞ (and
@@ -131,6 +132,92 @@ fn cleared_in(depth: &[f32]) -> u32 {
     rest.iter()
         .enumerate()
         .fold(m, |m, (i, &d)| m | clear(d) << (whole + i))
+}
+
+/// Writes lane `k`'s colour of `c` to `color[at[k]]`, for each `k < n`: a deferred batch's
+/// colours into the tile's buffer. `at` must rise from lane to lane (the shading pass's scan
+/// order), so that eight lanes whose indices span eight are eight neighbours.
+///
+/// Eight neighbours (most of a batch: its pixels run along the tile's rows) take an AVX2
+/// transpose to `x y z` order and three 32-byte stores, some 2 instructions a pixel where a
+/// copy a pixel took 12; the others, and every lane without AVX2, a copy each.
+#[inline(always)]
+pub fn write_colors<const N: usize>(
+    isa: crate::math::simd::Isa,
+    c: &V3<N>,
+    at: &[usize; N],
+    n: usize,
+    color: &mut [Vec3],
+) {
+    assert!(n <= N);
+    debug_assert!(at[..n].windows(2).all(|w| w[0] < w[1]), "{:?}", &at[..n]);
+    let mut k = 0;
+    #[cfg(target_arch = "x86_64")]
+    if isa.avx2() {
+        while k + 8 <= n {
+            if at[k + 7] - at[k] == 7 {
+                let to = &mut color[at[k]..at[k] + 8];
+                // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`);
+                // `k + 8 ≤ n ≤ N` lanes are read, and `to` is eight colours.
+                unsafe { avx2::eight(c, k, to) };
+            } else {
+                for j in k..k + 8 {
+                    color[at[j]] = c.lane(j);
+                }
+            }
+            k += 8;
+        }
+    }
+    let _ = isa;
+    for j in k..n {
+        color[at[j]] = c.lane(j);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use crate::math::lanes::V3;
+    use core::arch::x86_64::{
+        _mm256_blend_ps, _mm256_loadu_ps, _mm256_permute_ps, _mm256_permute2f128_ps, _mm256_storeu_ps,
+    };
+    use glam::Vec3;
+
+    const _: () = assert!(size_of::<Vec3>() == 12 && align_of::<Vec3>() == 4);
+
+    /// Lanes `k..k + 8` of `c` into `to` as `x y z` triples. In each 128-bit half (four
+    /// pixels, `a b c d`), `x` turned to `a d c b`, `y` to `b a d c` and `z` to `c b a d`
+    /// put every component where two blends pick it: `xa ya za xb | yb zb xc yc | zc xd yd
+    /// zd`. The halves' twelve floats then go out as three registers.
+    ///
+    /// SAFETY: the CPU must have AVX2, and `k + 8 ≤ N`.
+    #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
+    pub unsafe fn eight<const N: usize>(c: &V3<N>, k: usize, to: &mut [Vec3]) {
+        assert!(to.len() == 8);
+        // SAFETY: eight floats from lane `k` of each component (the caller's `k + 8 ≤ N`).
+        let (x, y, z) = unsafe {
+            (
+                _mm256_loadu_ps(c.x.as_ptr().add(k)),
+                _mm256_loadu_ps(c.y.as_ptr().add(k)),
+                _mm256_loadu_ps(c.z.as_ptr().add(k)),
+            )
+        };
+        let (x, y, z) = (
+            _mm256_permute_ps::<0b01_10_11_00>(x),
+            _mm256_permute_ps::<0b10_11_00_01>(y),
+            _mm256_permute_ps::<0b11_00_01_10>(z),
+        );
+        // Per half: the first, second and third four floats of its twelve.
+        let first = _mm256_blend_ps::<0x44>(_mm256_blend_ps::<0x22>(x, y), z);
+        let second = _mm256_blend_ps::<0x44>(_mm256_blend_ps::<0x22>(y, z), x);
+        let third = _mm256_blend_ps::<0x44>(_mm256_blend_ps::<0x22>(z, x), y);
+        let out = to.as_mut_ptr().cast::<f32>();
+        // SAFETY: `to` is eight `Vec3`s, 24 floats (`Vec3` is three `f32`, asserted above).
+        unsafe {
+            _mm256_storeu_ps(out, _mm256_permute2f128_ps::<0x20>(first, second));
+            _mm256_storeu_ps(out.add(8), _mm256_blend_ps::<0xf0>(third, first));
+            _mm256_storeu_ps(out.add(16), _mm256_permute2f128_ps::<0x31>(second, third));
+        }
+    }
 }
 
 /// The 8-bit value of one pixel's accumulated colour under shader `S`.
@@ -275,6 +362,45 @@ pub fn resolve_row<S: Shader>(shader: &S, src: &mut [Vec3], unwritten: Option<(&
 mod tests {
     use super::*;
     use crate::math::xorshift::XorShift32;
+
+    /// Every instruction set's `write_colors` puts lane `k`'s colour at `at[k]` for each
+    /// `k < n` and writes nothing else: batches of every length whose indices rise in runs of
+    /// neighbours broken by gaps, so that groups of eight are whole runs, cut runs and none.
+    #[test]
+    fn colors_go_to_their_pixels_and_nowhere_else() {
+        use crate::math::simd::Simd;
+        let mut rng = XorShift32(0xc010_0125);
+        let mut unit = || (rng.bits() >> 8) as f32 / (1 << 24) as f32;
+        let mut seen = [0usize; 2];
+        for round in 0..400usize {
+            let n = round % 33;
+            let c = V3::<32>::new(
+                core::array::from_fn(|_| unit()),
+                core::array::from_fn(|_| unit()),
+                core::array::from_fn(|_| unit()),
+            );
+            let mut at = [0usize; 32];
+            let mut next = (unit() * 5.0) as usize;
+            for a in &mut at {
+                *a = next;
+                // Mostly the next pixel, sometimes a gap (a row's end, a hidden pixel).
+                next += if unit() < 0.9 { 1 } else { 2 + (unit() * 40.0) as usize };
+            }
+            for g in (0..n.saturating_sub(7)).step_by(8) {
+                seen[usize::from(at[g + 7] - at[g] == 7)] += 1;
+            }
+            let mut want = vec![Vec3::splat(-1.0); at[31] + 9];
+            for k in 0..n {
+                want[at[k]] = c.lane(k);
+            }
+            for simd in Simd::available() {
+                let mut got = vec![Vec3::splat(-1.0); want.len()];
+                write_colors(simd.resolve().unwrap(), &c, &at, n, &mut got);
+                assert_eq!(got, want, "{simd:?}, n {n}, at {at:?}");
+            }
+        }
+        assert!(seen[0] > 0 && seen[1] > 0, "groups cut and whole: {seen:?}");
+    }
 
     /// Bit `i` of `cleared` is `depth[i] == DEPTH_CLEAR`, for every run length up to 32 and
     /// depths that are cleared, finite, −∞, NaN or ±0, in random patterns.

@@ -457,9 +457,7 @@ fn shade_visible_with<S: Shader>(
                  color: &mut [glam::Vec3]| {
         gather::fill::<S, BATCH>(shader.isa(), src, n, lanes);
         let c = shader.pixels(lanes, u32::MAX >> (32 - n));
-        for k in 0..n {
-            color[at[k]] = c[k];
-        }
+        super::target::write_colors(shader.isa(), &c, at, n, color);
     };
     let mut n = 0;
     let mut shaded = 0;

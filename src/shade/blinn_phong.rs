@@ -302,12 +302,13 @@ impl Shader for Phong {
     /// [`Uniforms::isa`].
     #[inline]
     fn fragments<const N: usize>(&self, f: &[Fragment<'_>; N], mask: u32) -> [Vec3; N] {
-        self.lanes(f, mask)
+        let c = self.lanes(f, mask);
+        each(|i| c.lane(i))
     }
 
     /// A deferred batch in the same call, its varyings read as whole lanes.
     #[inline]
-    fn pixels<const N: usize>(&self, p: &Pixels<N>, mask: u32) -> [Vec3; N] {
+    fn pixels<const N: usize>(&self, p: &Pixels<N>, mask: u32) -> V3<N> {
         self.lanes(p, mask)
     }
 
@@ -347,7 +348,7 @@ impl Phong {
     /// [`Pixels`]), in the instruction set of [`Uniforms::isa`]. The gathering is inlined into
     /// the set's copy.
     #[inline(always)]
-    fn lanes<const N: usize>(&self, inputs: impl Gather<Inputs<N>>, mask: u32) -> [Vec3; N] {
+    fn lanes<const N: usize>(&self, inputs: impl Gather<Inputs<N>>, mask: u32) -> V3<N> {
         #[cfg(target_arch = "x86_64")]
         if self.u.isa.avx512() {
             // SAFETY: an `Isa` says AVX-512 only where the CPU has it (`math::simd`).
@@ -364,7 +365,7 @@ impl Phong {
     /// [`Self::lanes`] compiled for AVX2 (`math::simd`).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-    fn lanes_avx2<const N: usize>(&self, inputs: impl Gather<Inputs<N>>, mask: u32) -> [Vec3; N] {
+    fn lanes_avx2<const N: usize>(&self, inputs: impl Gather<Inputs<N>>, mask: u32) -> V3<N> {
         self.lanes_in::<N, true>(self.frame(inputs.gather()), mask)
     }
 
@@ -373,7 +374,7 @@ impl Phong {
     /// square roots and divisions, and a phong frame took 22% longer than in AVX2.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-    fn lanes_avx512<const N: usize>(&self, inputs: impl Gather<Inputs<N>>, mask: u32) -> [Vec3; N] {
+    fn lanes_avx512<const N: usize>(&self, inputs: impl Gather<Inputs<N>>, mask: u32) -> V3<N> {
         self.lanes_in::<N, true>(self.frame_avx512(inputs.gather()), mask)
     }
 
@@ -396,8 +397,9 @@ impl Phong {
     }
 
     #[inline(always)]
-    fn lanes_in<const N: usize, const AVX2: bool>(&self, at: [V3<N>; 3], mask: u32) -> [Vec3; N] {
-        shade_lanes_in::<N, AVX2>(&self.u, &self.m, at, each(|l| mask & (1 << l) != 0))
+    fn lanes_in<const N: usize, const AVX2: bool>(&self, at: [V3<N>; 3], mask: u32) -> V3<N> {
+        let [c] = shade_sides_in::<N, 1, AVX2>(&self.u, &self.m, at, each(|l| mask & (1 << l) != 0));
+        c
     }
 }
 
