@@ -69,6 +69,12 @@ impl<'a, const N: usize> Sources<'a, N> {
         self.narrow[i] = narrow;
     }
 
+    /// How many varyings [`Sources::set`] asks of a lane: the first's.
+    #[inline(always)]
+    pub fn varyings(&self) -> usize {
+        self.len
+    }
+
     /// Lane `i`'s triangle, its varyings (the first [`Sources::new`]'s many) and whether it is
     /// narrow.
     #[inline(always)]

@@ -450,6 +450,12 @@ fn shade_visible_with<S: Shader>(
     // joins the batch, where its id is at hand.
     let mut at = [0usize; BATCH];
     let mut src = gather::Sources::<BATCH>::new(none.0, none.1);
+    // Once a tile, not as each pixel joins a batch (`gather::Sources::set`): a tile's
+    // triangles come from batches of one shader, whose varyings are as long.
+    assert!(
+        drawn.iter().all(|d| d.1.len() >= none.1.len()),
+        "a triangle's varyings are cut short"
+    );
     let flush = |lanes: &mut Pixels<BATCH>,
                  at: &[usize; BATCH],
                  src: &gather::Sources<'_, BATCH>,
@@ -467,15 +473,23 @@ fn shade_visible_with<S: Shader>(
         // The pixels of the row that some triangle reached (the others' ids were never
         // written), left to right, found 32 at a time by a mask of their depths: a plain loop
         // over its bits, where an iterator cost twice the instructions a pixel.
-        for (run, depth) in target.depth[start..start + rect.width()].chunks(32).enumerate() {
+        let runs = target.depth[start..start + rect.width()]
+            .chunks(32)
+            .zip(row_ids.chunks(32));
+        for (run, (depth, run_ids)) in runs.enumerate() {
             let mut mask = !cleared(depth) & u32::MAX >> (32 - depth.len());
             shaded += u64::from(mask.count_ones());
             while mask != 0 {
-                let k = 32 * run + mask.trailing_zeros() as usize;
+                let j = mask.trailing_zeros() as usize;
                 mask &= mask - 1;
-                let id = row_ids[k];
-                (lanes.x[n], lanes.y[n], at[n]) = (rect.x0 + k as i32, y, start + k);
+                // SAFETY: the mask has bits below `depth.len()` only, and `run_ids` is as long.
+                let id = unsafe { *run_ids.get_unchecked(j) };
+                let k = 32 * run + j;
                 let (tri, vary) = drawn[(id & !NARROW) as usize];
+                // SAFETY: the batch is flushed as it fills, and every varyings' length was
+                // checked above: what `set` and the writes would check, a pixel at a time.
+                unsafe { core::hint::assert_unchecked(n < BATCH && vary.len() >= src.varyings()) };
+                (lanes.x[n], lanes.y[n], at[n]) = (rect.x0 + k as i32, y, start + k);
                 src.set(n, tri, vary, id & NARROW != 0);
                 n += 1;
                 if n == BATCH {
