@@ -174,7 +174,7 @@ mod avx2 {
         const { assert!(N % 8 == 0) };
         for g in (0..n).step_by(8) {
             // SAFETY: the caller's promise.
-            unsafe { eight::<S, N>(src, n, g, p) };
+            unsafe { eight::<S, N>(src, g, p) };
         }
     }
 
@@ -188,22 +188,17 @@ mod avx2 {
         const { assert!(N % 8 == 0) };
         for g in (0..n).step_by(8) {
             // SAFETY: the caller's promise.
-            unsafe { eight::<S, N>(src, n, g, p) };
+            unsafe { eight::<S, N>(src, g, p) };
         }
     }
 
-    /// Lanes `g..g + 8` of `a`, lane `n − 1` again where they pass `n`.
+    /// Lanes `g..g + 8` of `a`, as they are. Lanes from `n` on hold an earlier batch's pixels
+    /// (or the first [`Sources::new`] made), whose sources are as sound, and what they give
+    /// goes unread ([`super::fill`]). Made the last valid lane again there, each lane's
+    /// address was a select of its own: with the copies, some 150 instructions a group.
     #[inline(always)]
-    fn group<T: Copy, const N: usize>(a: &[T; N], n: usize, g: usize) -> [T; 8] {
-        let mut out = [a[g]; 8];
-        if g + 8 <= n {
-            out.copy_from_slice(&a[g..g + 8]);
-        } else {
-            for (l, o) in out.iter_mut().enumerate() {
-                *o = a[(g + l).min(n - 1)];
-            }
-        }
-        out
+    fn group<T, const N: usize>(a: &[T; N], g: usize) -> &[T; 8] {
+        a[g..g + 8].try_into().expect("a group of eight lanes")
     }
 
     // No closure here carries an intrinsic: a closure is compiled without its function's
@@ -389,15 +384,15 @@ mod avx2 {
         }
     }
 
-    /// Pixels `g..g + 8` of the batch (the last valid one again where they pass `n`).
+    /// Pixels `g..g + 8` of the batch (those from `n` on of no use).
     ///
     /// SAFETY: `src.len` must be at least `3 · S::INTERPOLATED`.
     #[inline(always)]
-    unsafe fn eight<S: Shader, const N: usize>(src: &Sources<'_, N>, n: usize, g: usize, p: &mut Pixels<N>) {
-        let tris = group(&src.tri, n, g);
-        let vertices = group(&src.vary, n, g);
-        let (x, y) = (group(&p.x, n, g), group(&p.y, n, g));
-        let narrow = crate::math::lanes::all(group(&src.narrow, n, g));
+    unsafe fn eight<S: Shader, const N: usize>(src: &Sources<'_, N>, g: usize, p: &mut Pixels<N>) {
+        let tris = *group(&src.tri, g);
+        let vertices = *group(&src.vary, g);
+        let (x, y) = (*group(&p.x, g), *group(&p.y, g));
+        let narrow = crate::math::lanes::all(*group(&src.narrow, g));
         for (l, tri) in tris.iter().enumerate() {
             p.front[g + l] = tri.front;
         }
