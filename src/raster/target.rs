@@ -155,7 +155,7 @@ pub fn write_colors<const N: usize>(
     #[cfg(target_arch = "x86_64")]
     if isa.avx2() {
         while k + 8 <= n {
-            if at[k + 7] - at[k] == 7 {
+            if at[k + 7] == at[k] + 7 {
                 let to = &mut color[at[k]..at[k] + 8];
                 // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`);
                 // `k + 8 ≤ n ≤ N` lanes are read, and `to` is eight colours.

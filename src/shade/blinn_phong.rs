@@ -53,20 +53,7 @@ pub fn shade_lanes<const N: usize>(
     active: [bool; N],
 ) -> [Vec3; N] {
     let [p, n, v] = [p, n, v].map(V3::from_vecs);
-    shade_lanes_in::<N, false>(u, m, [p, n, v], active)
-}
-
-/// [`shade_lanes`]'s body, on the points, normals and view directions in lanes. `AVX2` is true
-/// in the copies compiled for AVX2 (`math::simd`) only, which call the AVX2 copy of
-/// [`light_in`].
-#[inline(always)]
-fn shade_lanes_in<const N: usize, const AVX2: bool>(
-    u: &Uniforms,
-    m: &BlinnPhong,
-    at: [V3<N>; 3],
-    active: [bool; N],
-) -> [Vec3; N] {
-    let [c] = shade_sides_in::<N, 1, AVX2>(u, m, at, active);
+    let [c] = shade_sides_in::<N, 1, false>(u, m, [p, n, v], active);
     each(|i| c.lane(i))
 }
 
