@@ -66,28 +66,17 @@ pub fn pow_lanes_inline<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
     let hx: [i32; N] = each(|i| x[i].to_bits() as i32);
     let hy: [i32; N] = each(|i| y[i].to_bits() as i32);
     let iy: [i32; N] = each(|i| hy[i] & 0x7fff_ffff);
-    // The common path: x positive, normal, finite, not 1; y finite, nonzero, |y| ≤ 2^27, and
-    // none of the values libm answers directly (±1, 2, ½).
-    let common: [bool; N] = each(|i| {
-        hx[i] >= 0x0080_0000
-            && hx[i] < 0x7f80_0000
-            && hx[i] != 0x3f80_0000
-            && iy[i] != 0
-            && iy[i] <= 0x4d00_0000
-            && iy[i] != 0x3f80_0000
-            && hy[i] != 0x4000_0000
-            && hy[i] != 0x3f00_0000
-    });
 
     // log2(x) = n + log2(ax), ax in [sqrt(2)/2, sqrt(2)) by the interval choice k.
     let j: [i32; N] = each(|i| hx[i] & 0x007f_ffff);
-    let k: [usize; N] = each(|i| (j[i] > 0x1c_c471 && j[i] < 0x5d_b3d7) as usize);
+    let k: [bool; N] = each(|i| j[i] > 0x1c_c471 && j[i] < 0x5d_b3d7);
     let past: [bool; N] = each(|i| j[i] >= 0x5d_b3d7);
     let n: [i32; N] = each(|i| ((hx[i] >> 23) - 0x7f) + past[i] as i32);
     let ix: [i32; N] = each(|i| (j[i] | 0x3f80_0000) - if past[i] { 0x0080_0000 } else { 0 });
     let ax: [f32; N] = each(|i| f32::from_bits(ix[i] as u32));
-    // The tables of two, as selects: an index per lane would be a gather.
-    let pick = |table: [f32; 2], i: usize| if k[i] == 1 { table[1] } else { table[0] };
+    // The tables of two, as selects: an index per lane would be a gather. `k` is a `bool`,
+    // not libm's index: as a `usize` its lanes were 64 bits wide, twice the registers.
+    let pick = |table: [f32; 2], i: usize| if k[i] { table[1] } else { table[0] };
     let bp: [f32; N] = each(|i| pick(BP, i));
 
     // s = s_h + s_l = (ax − bp) / (ax + bp).
@@ -182,6 +171,20 @@ pub fn pow_lanes_inline<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
         (true, _) => 0.0,
         (false, true) => f32::from_bits(jr[i] as u32),
         (false, false) => tiny[i],
+    });
+    // The common path: x positive, normal, finite, not 1; y finite, nonzero, |y| ≤ 2^27, and
+    // none of the values libm answers directly (±1, 2, ½). Tested here, at its one use: at
+    // the top, its 32 lanes lived through the whole function, spilled as packed bytes (the
+    // deferred modes' frames 0.3–1.1 M instructions more).
+    let common: [bool; N] = each(|i| {
+        hx[i] >= 0x0080_0000
+            && hx[i] < 0x7f80_0000
+            && hx[i] != 0x3f80_0000
+            && iy[i] != 0
+            && iy[i] <= 0x4d00_0000
+            && iy[i] != 0x3f80_0000
+            && hy[i] != 0x4000_0000
+            && hy[i] != 0x3f00_0000
     });
     let rare: [bool; N] = each(|i| !(common[i] & (in_range[i] | underflow[i])));
     if any(rare) {
