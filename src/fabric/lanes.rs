@@ -448,9 +448,6 @@ impl Model {
     #[inline(always)]
     pub fn brdf_near<const N: usize>(&self, p: &Points<N>, k1: V3<N>, k2: V3<N>) -> V3<N> {
         let (n1, n2) = (k1.z, k2.z);
-        // Model::eval tests the gap's horizon one way and brdf::eval the yarn's the other;
-        // they differ only for NaN, and are kept apart so that even NaN agrees.
-        let gap_lit: [bool; N] = each(|i| n1[i] > 0.0 && n2[i] > 0.0);
         let yarn_lit: [bool; N] = each(|i| !(n1[i] <= 0.0 || n2[i] <= 0.0));
         let r_s = self.r_s;
 
@@ -503,7 +500,11 @@ impl Model {
             28.0 / (23.0 * PI) * (1.0 - r_s) * (1.0 - pow5(1.0 - 0.5 * n1[i])) * (1.0 - pow5(1.0 - 0.5 * n2[i]))
         });
         let yarn = (p.color.scale(diffuse) + V3::new(spec, spec, spec)).scale(p.ao);
-        // Model::eval's gap: Lambert.
+        // Model::eval's gap: Lambert. Model::eval tests the gap's horizon one way and
+        // brdf::eval the yarn's the other; they differ only for NaN, and are kept apart so
+        // that even NaN agrees. Tested here, at its one use: made at the top, its mask lived
+        // through `pow` (0.1–0.5 M instructions a frame).
+        let gap_lit: [bool; N] = each(|i| n1[i] > 0.0 && n2[i] > 0.0);
         let gap = p.color.scale([1.0 / PI; N]);
         let zero = V3::splat(glam::Vec3::ZERO);
         V3::select(p.gap, V3::select(gap_lit, gap, zero), V3::select(yarn_lit, yarn, zero))
