@@ -10,6 +10,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use woven::bench::Unshaded;
 use woven::fabric::model::Model;
+use woven::math::lanes::V3;
 use woven::math::simd::{Isa, Simd};
 use woven::mesh::Mesh;
 use woven::raster::fragment::Quad;
@@ -206,8 +207,9 @@ fn kernel<S: Shader<Vertex = woven::mesh::Vertex>>(c: &mut Criterion, name: &str
     c.bench_function(&format!("pixels16k/{name}"), |b| {
         b.iter(|| {
             let mut acc = glam::Vec3::ZERO;
+            let mut c = V3::splat(glam::Vec3::ZERO);
             for p in &batches {
-                let c = shader.pixels(p, u32::MAX >> (32 - BATCH));
+                shader.pixels(p, u32::MAX >> (32 - BATCH), &mut c);
                 for i in 0..BATCH {
                     acc += c.lane(i);
                 }

@@ -162,9 +162,11 @@ pub trait Shader: Sync {
     /// In lanes, not as a `Vec3` a pixel, because a shader's lanes are its colours as they
     /// are: the tile writes them into its colour buffer eight at a time
     /// ([`target::write_colors`]), where a `[Vec3; N]` was built lane by lane and copied out a
-    /// pixel at a time.
-    fn pixels<const N: usize>(&self, p: &Pixels<N>, mask: u32) -> V3<N> {
-        V3::from_vecs(fragment::pixels_as_fragments(self, p, mask))
+    /// pixel at a time. Into `out`, the tile's, not returned: a shader's lanes are summed
+    /// into its colours by calls of their own, and returned, they were copied out of the
+    /// shader's frame once a batch (a `memcpy` of 384 bytes, 0.6 M instructions a frame).
+    fn pixels<const N: usize>(&self, p: &Pixels<N>, mask: u32, out: &mut V3<N>) {
+        *out = V3::from_vecs(fragment::pixels_as_fragments(self, p, mask));
     }
     /// The colour buffer's initial value.
     fn clear_color(&self) -> Vec3;

@@ -23,6 +23,7 @@ use super::setup::{Batch, Triangle};
 use super::step::{self, Step, Stepper, Stepper32};
 use super::target::{Buffers, Clear, cleared, resolve_row};
 use super::{Blend, Color, RasterConfig, Shader};
+use crate::math::lanes::V3;
 use crate::math::simd::Isa;
 use rayon::prelude::*;
 use std::sync::Mutex;
@@ -456,13 +457,14 @@ fn shade_visible_with<S: Shader>(
         drawn.iter().all(|d| d.1.len() >= none.1.len()),
         "a triangle's varyings are cut short"
     );
-    let flush = |lanes: &mut Pixels<BATCH>,
-                 at: &[usize; BATCH],
-                 src: &gather::Sources<'_, BATCH>,
-                 n: usize,
-                 color: &mut [glam::Vec3]| {
+    let mut c = V3::splat(glam::Vec3::ZERO);
+    let mut flush = |lanes: &mut Pixels<BATCH>,
+                     at: &[usize; BATCH],
+                     src: &gather::Sources<'_, BATCH>,
+                     n: usize,
+                     color: &mut [glam::Vec3]| {
         gather::fill::<S, BATCH>(shader.isa(), src, n, lanes);
-        let c = shader.pixels(lanes, u32::MAX >> (32 - n));
+        shader.pixels(lanes, u32::MAX >> (32 - n), &mut c);
         super::target::write_colors(shader.isa(), &c, at, n, color);
     };
     let mut n = 0;

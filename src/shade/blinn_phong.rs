@@ -53,8 +53,9 @@ pub fn shade_lanes<const N: usize>(
     active: [bool; N],
 ) -> [Vec3; N] {
     let [p, n, v] = [p, n, v].map(V3::from_vecs);
-    let [c] = shade_sides_in::<N, 1, false>(u, m, [p, n, v], active);
-    each(|i| c.lane(i))
+    let mut c = [V3::splat(Vec3::ZERO)];
+    shade_sides_in::<N, 1, false>(u, m, [p, n, v], active, &mut c);
+    each(|i| c[0].lane(i))
 }
 
 /// The colour of each lane on `SIDES` sides: with one, the side whose normal is given; with
@@ -66,13 +67,13 @@ fn shade_sides_in<const N: usize, const SIDES: usize, const AVX2: bool>(
     m: &BlinnPhong,
     at: [V3<N>; 3],
     active: [bool; N],
-) -> [V3<N>; SIDES] {
-    let mut c = [V3::splat(u.ambient * m.albedo); SIDES];
+    c: &mut [V3<N>; SIDES],
+) {
+    *c = [V3::splat(u.ambient * m.albedo); SIDES];
     let s = Surface { u, m, at, active };
     for l in &u.lights {
-        light_in::<N, SIDES, AVX2>(&s, l, &mut c);
+        light_in::<N, SIDES, AVX2>(&s, l, c);
     }
-    c
 }
 
 /// What every light of [`shade_sides_in`] reads: the uniforms, the material, the points,
@@ -250,7 +251,9 @@ impl Gouraud {
         let n = V3::from_vecs(core::array::from_fn(|i| v[i].normal));
         // `shade`'s view vector, in lanes: `V3` is glam's arithmetic, operation for operation.
         let view = (V3::splat(self.u.eye) - p).normalize_or_zero();
-        let [front, back] = shade_sides_in::<BATCH, 2, AVX2>(&self.u, &self.m, [p, n, view], [true; BATCH]);
+        let mut sides = [V3::splat(Vec3::ZERO); 2];
+        shade_sides_in::<BATCH, 2, AVX2>(&self.u, &self.m, [p, n, view], [true; BATCH], &mut sides);
+        let [front, back] = sides;
         for (i, out) in out.iter_mut().enumerate() {
             *out = self.u.clip(&v[i]);
             out.vary[..3].copy_from_slice(&front.lane(i).to_array());
@@ -289,14 +292,15 @@ impl Shader for Phong {
     /// [`Uniforms::isa`].
     #[inline]
     fn fragments<const N: usize>(&self, f: &[Fragment<'_>; N], mask: u32) -> [Vec3; N] {
-        let c = self.lanes(f, mask);
+        let mut c = V3::splat(Vec3::ZERO);
+        self.lanes(f, mask, &mut c);
         each(|i| c.lane(i))
     }
 
     /// A deferred batch in the same call, its varyings read as whole lanes.
     #[inline]
-    fn pixels<const N: usize>(&self, p: &Pixels<N>, mask: u32) -> V3<N> {
-        self.lanes(p, mask)
+    fn pixels<const N: usize>(&self, p: &Pixels<N>, mask: u32, out: &mut V3<N>) {
+        self.lanes(p, mask, out)
     }
 
     fn clear_color(&self) -> Vec3 {
@@ -335,25 +339,25 @@ impl Phong {
     /// [`Pixels`]), in the instruction set of [`Uniforms::isa`]. The gathering is inlined into
     /// the set's copy.
     #[inline(always)]
-    fn lanes<const N: usize>(&self, inputs: impl Gather<Inputs<N>>, mask: u32) -> V3<N> {
+    fn lanes<const N: usize>(&self, inputs: impl Gather<Inputs<N>>, mask: u32, out: &mut V3<N>) {
         #[cfg(target_arch = "x86_64")]
         if self.u.isa.avx512() {
             // SAFETY: an `Isa` says AVX-512 only where the CPU has it (`math::simd`).
-            return unsafe { self.lanes_avx512(inputs, mask) };
+            return unsafe { self.lanes_avx512(inputs, mask, out) };
         }
         #[cfg(target_arch = "x86_64")]
         if self.u.isa.avx2() {
             // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
-            return unsafe { self.lanes_avx2(inputs, mask) };
+            return unsafe { self.lanes_avx2(inputs, mask, out) };
         }
-        self.lanes_in::<N, false>(self.frame(inputs.gather()), mask)
+        self.lanes_in::<N, false>(self.frame(inputs.gather()), mask, out)
     }
 
     /// [`Self::lanes`] compiled for AVX2 (`math::simd`).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-    fn lanes_avx2<const N: usize>(&self, inputs: impl Gather<Inputs<N>>, mask: u32) -> V3<N> {
-        self.lanes_in::<N, true>(self.frame(inputs.gather()), mask)
+    fn lanes_avx2<const N: usize>(&self, inputs: impl Gather<Inputs<N>>, mask: u32, out: &mut V3<N>) {
+        self.lanes_in::<N, true>(self.frame(inputs.gather()), mask, out)
     }
 
     /// [`Self::lanes`] compiled for AVX-512 (`math::simd`), with the frame a call of its own:
@@ -361,8 +365,8 @@ impl Phong {
     /// square roots and divisions, and a phong frame took 22% longer than in AVX2.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-    fn lanes_avx512<const N: usize>(&self, inputs: impl Gather<Inputs<N>>, mask: u32) -> V3<N> {
-        self.lanes_in::<N, true>(self.frame_avx512(inputs.gather()), mask)
+    fn lanes_avx512<const N: usize>(&self, inputs: impl Gather<Inputs<N>>, mask: u32, out: &mut V3<N>) {
+        self.lanes_in::<N, true>(self.frame_avx512(inputs.gather()), mask, out)
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -384,9 +388,9 @@ impl Phong {
     }
 
     #[inline(always)]
-    fn lanes_in<const N: usize, const AVX2: bool>(&self, at: [V3<N>; 3], mask: u32) -> V3<N> {
-        let [c] = shade_sides_in::<N, 1, AVX2>(&self.u, &self.m, at, each(|l| mask & (1 << l) != 0));
-        c
+    fn lanes_in<const N: usize, const AVX2: bool>(&self, at: [V3<N>; 3], mask: u32, out: &mut V3<N>) {
+        let active = each(|l| mask & (1 << l) != 0);
+        shade_sides_in::<N, 1, AVX2>(&self.u, &self.m, at, active, core::array::from_mut(out));
     }
 }
 

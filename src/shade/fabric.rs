@@ -160,32 +160,32 @@ impl<const LOOK: u8> FabricShader<LOOK> {
     /// the lights in lanes, each lane equal to [`Shader::fragment`] bit for bit, in the
     /// instruction set of [`Uniforms::isa`]. The gathering is inlined into the set's copy.
     #[inline(always)]
-    fn lit_lanes<const L: usize>(&self, inputs: impl Gather<Inputs<L>>) -> V3<L> {
+    fn lit_lanes<const L: usize>(&self, inputs: impl Gather<Inputs<L>>, out: &mut V3<L>) {
         #[cfg(target_arch = "x86_64")]
         if self.u.isa.avx512() {
             // SAFETY: an `Isa` says AVX-512 only where the CPU has it (`math::simd`).
-            return unsafe { self.lit_lanes_avx512(inputs) };
+            return unsafe { self.lit_lanes_avx512(inputs, out) };
         }
         #[cfg(target_arch = "x86_64")]
         if self.u.isa.avx2() {
             // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
-            return unsafe { self.lit_lanes_avx2(inputs) };
+            return unsafe { self.lit_lanes_avx2(inputs, out) };
         }
-        self.lit_lanes_in(inputs.gather())
+        self.lit_lanes_in(inputs.gather(), out)
     }
 
     /// [`Self::lit_lanes`] compiled for AVX2 (`math::simd`: x86-64-v3 without FMA).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-    fn lit_lanes_avx2<const L: usize>(&self, inputs: impl Gather<Inputs<L>>) -> V3<L> {
-        self.lit_lanes_in(inputs.gather())
+    fn lit_lanes_avx2<const L: usize>(&self, inputs: impl Gather<Inputs<L>>, out: &mut V3<L>) {
+        self.lit_lanes_in(inputs.gather(), out)
     }
 
     /// [`Self::lit_lanes`] compiled for AVX-512 (`math::simd`: x86-64-v4).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-    fn lit_lanes_avx512<const L: usize>(&self, inputs: impl Gather<Inputs<L>>) -> V3<L> {
-        self.lit_lanes_in(inputs.gather())
+    fn lit_lanes_avx512<const L: usize>(&self, inputs: impl Gather<Inputs<L>>, out: &mut V3<L>) {
+        self.lit_lanes_in(inputs.gather(), out)
     }
 
     /// [`Self::lit_lanes`]'s body, inlined into each instruction set's copy; the model's points
@@ -196,7 +196,7 @@ impl<const LOOK: u8> FabricShader<LOOK> {
     /// frame took 48% (aniso) and 67% (fabric) longer. LLVM unrolls loops of 8 before it
     /// vectorises them, and leaves branches and scalar operations in what it then recovers.
     #[inline(always)]
-    fn lit_lanes_in<const L: usize>(&self, f: Inputs<L>) -> V3<L> {
+    fn lit_lanes_in<const L: usize>(&self, f: Inputs<L>, c: &mut V3<L>) {
         // Frame::at
         let geo = f.normal.normalize_or_zero();
         let n = geo.normalize_or_zero();
@@ -224,11 +224,10 @@ impl<const LOOK: u8> FabricShader<LOOK> {
             pos,
             k2,
         };
-        let mut c = V3::splat(self.u.ambient) * pt.color.scale(pt.ao);
+        *c = V3::splat(self.u.ambient) * pt.color.scale(pt.ao);
         for l in &self.u.lights {
-            self.light_in(l, &pt, &at, &mut c);
+            self.light_in(l, &pt, &at, c);
         }
-        c
     }
 
     /// One light's term of [`Self::lit_lanes`], added into `c` where the light reaches:
@@ -358,7 +357,8 @@ impl<const LOOK: u8> Shader for FabricShader<LOOK> {
     #[inline]
     fn fragments<const L: usize>(&self, f: &[Fragment<'_>; L], mask: u32) -> [Vec3; L] {
         if LOOK == ANISO || LOOK == FULL {
-            let c = self.lit_lanes(f);
+            let mut c = V3::splat(Vec3::ZERO);
+            self.lit_lanes(f, &mut c);
             each(|i| if mask & (1 << i) == 0 { Vec3::ZERO } else { c.lane(i) })
         } else {
             core::array::from_fn(|l| {
@@ -374,11 +374,11 @@ impl<const LOOK: u8> Shader for FabricShader<LOOK> {
     /// The lit looks read a deferred batch's lanes as they are; the debug views take the
     /// default, one fragment at a time.
     #[inline]
-    fn pixels<const L: usize>(&self, p: &Pixels<L>, mask: u32) -> V3<L> {
+    fn pixels<const L: usize>(&self, p: &Pixels<L>, mask: u32, out: &mut V3<L>) {
         if LOOK == ANISO || LOOK == FULL {
-            self.lit_lanes(p)
+            self.lit_lanes(p, out)
         } else {
-            V3::from_vecs(crate::raster::fragment::pixels_as_fragments(self, p, mask))
+            *out = V3::from_vecs(crate::raster::fragment::pixels_as_fragments(self, p, mask));
         }
     }
 
