@@ -58,9 +58,9 @@ pub fn shade_lanes<const N: usize>(
     each(|i| c[0].lane(i))
 }
 
-/// The colour of each lane on `SIDES` sides: with one, the side whose normal is given; with
-/// two, that side and then its back, whose normal is the negated one (Gouraud's vertices,
-/// which light both).
+/// The colour of each lane on `SIDES` sides, into `c`: with one, the side whose normal is
+/// given; with two, that side and then its back, whose normal is the negated one (Gouraud's
+/// vertices, which light both).
 #[inline(always)]
 fn shade_sides_in<const N: usize, const SIDES: usize, const AVX2: bool>(
     u: &Uniforms,
@@ -336,8 +336,8 @@ impl<const N: usize> Gather<Inputs<N>> for &[Fragment<'_>; N] {
 
 impl Phong {
     /// The lanes of a batch whose inputs `inputs` gathers (from fragments or from
-    /// [`Pixels`]), in the instruction set of [`Uniforms::isa`]. The gathering is inlined into
-    /// the set's copy.
+    /// [`Pixels`]), into `out`, in the instruction set of [`Uniforms::isa`]. The gathering is
+    /// inlined into the set's copy.
     #[inline(always)]
     fn lanes<const N: usize>(&self, inputs: impl Gather<Inputs<N>>, mask: u32, out: &mut V3<N>) {
         #[cfg(target_arch = "x86_64")]

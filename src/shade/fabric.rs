@@ -156,9 +156,10 @@ impl<const L: usize> Gather<Inputs<L>> for &[Fragment<'_>; L] {
 
 impl<const LOOK: u8> FabricShader<LOOK> {
     /// [`Self::lit`] of [`Self::point`] for `L` pixels at once, whose inputs `inputs` gathers
-    /// (from fragments or from [`Pixels`]): the frame, the model ([`crate::fabric::lanes`]) and
-    /// the lights in lanes, each lane equal to [`Shader::fragment`] bit for bit, in the
-    /// instruction set of [`Uniforms::isa`]. The gathering is inlined into the set's copy.
+    /// (from fragments or from [`Pixels`]), into `out`: the frame, the model
+    /// ([`crate::fabric::lanes`]) and the lights in lanes, each lane equal to
+    /// [`Shader::fragment`] bit for bit, in the instruction set of [`Uniforms::isa`]. The
+    /// gathering is inlined into the set's copy.
     #[inline(always)]
     fn lit_lanes<const L: usize>(&self, inputs: impl Gather<Inputs<L>>, out: &mut V3<L>) {
         #[cfg(target_arch = "x86_64")]
