@@ -412,36 +412,49 @@ impl Model {
     /// `Model::far`: the area-weighted warp, weft and gap BRDFs, each lobe widened by all of
     /// its deformation's variance, with the mean occlusion, summed in that order.
     ///
-    /// A loop over the three, not a closure called three times: LLVM left that closure out of
+    /// The two lobes' terms written out, each [`Self::far_lobe`] inlined, so that LLVM shares
+    /// what they read of the directions alone (the half vector, `hz`, Fresnel, the
+    /// denominator, the diffuse term): a loop over the two kept them apart, 224 more of a
+    /// mixing batch's 1,433 instructions a light. A closure called twice was left out of
     /// line, where it was compiled without the AVX2 of the batch that calls it (69 M
     /// instructions of a fabric frame at SSE width).
     #[inline(always)]
     fn far_lanes<const N: usize>(&self, k1: V3<N>, k2: V3<N>, full: bool) -> V3<N> {
         let FarField { warp, weft, ao } = self.far_field(full);
         let [fw, ff, fg] = self.fractions;
-        let parts = [(true, warp, self.warp_color, fw), (false, weft, self.weft_color, ff)];
-        let mut terms = [V3::splat(glam::Vec3::ZERO); 2];
-        for (term, (is_warp, lobe, color, weight)) in terms.iter_mut().zip(parts) {
-            let p = Points {
-                warp: [is_warp; N],
-                gap: [false; N],
-                ex: [lobe.ex; N],
-                ey: [lobe.ey; N],
-                norm: [lobe.norm(); N],
-                d: ([0.0; N], [0.0; N]),
-                ao: [ao; N],
-                color: V3::splat(color),
-                mix: [0.0; N],
-            };
-            *term = self.brdf_near(&p, k1, k2).scale([weight; N]);
-        }
+        let warp = self.far_lobe(true, warp, self.warp_color, ao, k1, k2).scale([fw; N]);
+        let weft = self.far_lobe(false, weft, self.weft_color, ao, k1, k2).scale([ff; N]);
         // The gap's term is `brdf_near`'s for gap lanes, Lambert, without the yarn's
         // specular that `brdf_near` would compute for every lane and then drop.
         let gap_lit: [bool; N] = each(|i| k1.z[i] > 0.0 && k2.z[i] > 0.0);
         let lambert = V3::splat(self.gap_albedo).scale([1.0 / PI; N]);
         let gap = V3::select(gap_lit, lambert, V3::splat(glam::Vec3::ZERO)).scale([fg; N]);
-        let [warp, weft] = terms;
         warp + weft + gap
+    }
+
+    /// One yarn's term of [`Self::far_lanes`]: its widened lobe, undeformed, in every lane.
+    #[inline(always)]
+    fn far_lobe<const N: usize>(
+        &self,
+        warp: bool,
+        lobe: super::mdf::Lobe,
+        color: glam::Vec3,
+        ao: f32,
+        k1: V3<N>,
+        k2: V3<N>,
+    ) -> V3<N> {
+        let p = Points {
+            warp: [warp; N],
+            gap: [false; N],
+            ex: [lobe.ex; N],
+            ey: [lobe.ey; N],
+            norm: [lobe.norm(); N],
+            d: ([0.0; N], [0.0; N]),
+            ao: [ao; N],
+            color: V3::splat(color),
+            mix: [0.0; N],
+        };
+        self.brdf_near(&p, k1, k2)
     }
 
     /// [`Model::brdf`]'s near field for `N` points.
