@@ -473,9 +473,10 @@ impl Model {
         // a batch of gaps) it is the identity up to the sign of a zero: `s = |w|²/√|w|²` is
         // finite (h is finite, |h| ≤ 1), so `(1 − s)·d` is a signed zero. Only the squares of
         // `hx`, `hy` are read below, so skipping it gives the same bits, without its division
-        // and square root.
+        // and square root. Tested with `all`, not `contains`, whose early exit LLVM made a
+        // packing of the 32 lanes into bytes (aniso's frame 0.6–1.5 M instructions more).
         let undeformed: [bool; N] = each(|i| (d0[i] == 0.0) & (d1[i] == 0.0));
-        let (hx, hy) = if !undeformed.contains(&false) {
+        let (hx, hy) = if all(undeformed) {
             (h.x, h.y)
         } else {
             let inv: [(f32, f32); N] = each(|i| {
