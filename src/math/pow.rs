@@ -64,6 +64,8 @@ pub fn pow_lanes<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
 #[inline(always)]
 pub fn pow_lanes_inline<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
     let hx: [i32; N] = each(|i| x[i].to_bits() as i32);
+    // `y`'s bits, read only by the common-path test at the end: made there, Phong's light
+    // took 0.25 M instructions more a frame (LLVM's schedule, not the arithmetic).
     let hy: [i32; N] = each(|i| y[i].to_bits() as i32);
     let iy: [i32; N] = each(|i| hy[i] & 0x7fff_ffff);
 
