@@ -11,7 +11,7 @@
 
 use super::model::{FarField, Model};
 use crate::math::lanes::{V3, all, each, floor, is_finite, select, trunc_small};
-use crate::math::pow::pow_lanes_inline;
+use crate::math::pow::{Log2, log2_lanes, pow_lanes_inline, pow_of_log2};
 use crate::math::simd::Isa;
 use core::f32::consts::PI;
 
@@ -399,13 +399,19 @@ impl Model {
     #[inline(always)]
     #[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(mix <= 0)` is Model::brdf's test, NaN included
     pub fn brdf_lanes<const N: usize>(&self, p: &Points<N>, k1: V3<N>, k2: V3<N>, full: bool) -> V3<N> {
-        let near = self.brdf_near(p, k1, k2);
         let mixing: [bool; N] = each(|i| !(p.mix[i] <= 0.0));
         if !mixing.contains(&true) {
-            return near;
+            return self.brdf_near(p, k1, k2, None);
         }
+        // The far field's lobes are undeformed: each raises the same base, the z of the half
+        // vector itself, to its own exponent, so that base's log2 (half of `pow`) is taken
+        // once for both, and for the near field's lobe where it is undeformed too (every lane
+        // of `aniso`).
+        let h = (k1 + k2).normalize_or_zero();
+        let far = log2_lanes(specular_base(yarn_lit(k1.z, k2.z), hz_of(h.x, h.y)));
+        let near = self.brdf_near(p, k1, k2, Some(&far));
         let m = p.mix;
-        let mixed = near.scale(each(|i| 1.0 - m[i])) + self.far_lanes(k1, k2, full).scale(m);
+        let mixed = near.scale(each(|i| 1.0 - m[i])) + self.far_lanes(k1, k2, full, &far).scale(m);
         V3::select(mixing, mixed, near)
     }
 
@@ -419,11 +425,15 @@ impl Model {
     /// line, where it was compiled without the AVX2 of the batch that calls it (69 M
     /// instructions of a fabric frame at SSE width).
     #[inline(always)]
-    fn far_lanes<const N: usize>(&self, k1: V3<N>, k2: V3<N>, full: bool) -> V3<N> {
+    fn far_lanes<const N: usize>(&self, k1: V3<N>, k2: V3<N>, full: bool, log: &Log2<N>) -> V3<N> {
         let FarField { warp, weft, ao } = self.far_field(full);
         let [fw, ff, fg] = self.fractions;
-        let warp = self.far_lobe(true, warp, self.warp_color, ao, k1, k2).scale([fw; N]);
-        let weft = self.far_lobe(false, weft, self.weft_color, ao, k1, k2).scale([ff; N]);
+        let warp = self
+            .far_lobe(true, warp, self.warp_color, ao, k1, k2, log)
+            .scale([fw; N]);
+        let weft = self
+            .far_lobe(false, weft, self.weft_color, ao, k1, k2, log)
+            .scale([ff; N]);
         // The gap's term is `brdf_near`'s for gap lanes, Lambert, without the yarn's
         // specular that `brdf_near` would compute for every lane and then drop.
         let gap_lit: [bool; N] = each(|i| k1.z[i] > 0.0 && k2.z[i] > 0.0);
@@ -432,8 +442,10 @@ impl Model {
         warp + weft + gap
     }
 
-    /// One yarn's term of [`Self::far_lanes`]: its widened lobe, undeformed, in every lane.
+    /// One yarn's term of [`Self::far_lanes`]: its widened lobe, undeformed, in every lane,
+    /// with `log` the log2 of its specular base ([`Self::brdf_lanes`]).
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn far_lobe<const N: usize>(
         &self,
         warp: bool,
@@ -442,6 +454,7 @@ impl Model {
         ao: f32,
         k1: V3<N>,
         k2: V3<N>,
+        log: &Log2<N>,
     ) -> V3<N> {
         let p = Points {
             warp: [warp; N],
@@ -454,14 +467,16 @@ impl Model {
             color: V3::splat(color),
             mix: [0.0; N],
         };
-        self.brdf_near(&p, k1, k2)
+        self.brdf_near(&p, k1, k2, Some(log))
     }
 
-    /// [`Model::brdf`]'s near field for `N` points.
+    /// [`Model::brdf`]'s near field for `N` points. `far` is the log2 of the far field's
+    /// specular base ([`Self::brdf_lanes`]), which is this lobe's too where every lane is
+    /// undeformed.
     #[inline(always)]
-    pub fn brdf_near<const N: usize>(&self, p: &Points<N>, k1: V3<N>, k2: V3<N>) -> V3<N> {
+    pub fn brdf_near<const N: usize>(&self, p: &Points<N>, k1: V3<N>, k2: V3<N>, far: Option<&Log2<N>>) -> V3<N> {
         let (n1, n2) = (k1.z, k2.z);
-        let yarn_lit: [bool; N] = each(|i| !(n1[i] <= 0.0 || n2[i] <= 0.0));
+        let yarn_lit = yarn_lit(n1, n2);
         let r_s = self.r_s;
 
         // brdf::specular: D at the preimage of h (eq. 4), Schlick's Fresnel, AS's denominator.
@@ -475,11 +490,14 @@ impl Model {
         // `hx`, `hy` are read below, so skipping it gives the same bits, without its division
         // and square root. Tested with `all`, not `contains`, whose early exit LLVM made a
         // packing of the 32 lanes into bytes (aniso's frame 0.6–1.5 M instructions more).
-        let undeformed: [bool; N] = each(|i| (d0[i] == 0.0) & (d1[i] == 0.0));
-        let (hx, hy) = if all(undeformed) {
+        let undeformed = all(each::<bool, N>(|i| (d0[i] == 0.0) & (d1[i] == 0.0)));
+        let (hx, hy) = if undeformed {
             (h.x, h.y)
         } else {
-            let inv: [(f32, f32); N] = each(|i| {
+            // Two arrays written by one loop: an array of pairs, split after, made LLVM
+            // interleave and de-interleave the lanes.
+            let (mut hx, mut hy) = ([0.0; N], [0.0; N]);
+            for i in 0..N {
                 let (px, py) = (h.x[i], h.y[i]);
                 let w = (px - d0[i], py - d1[i]);
                 let ww = w.0 * w.0 + w.1 * w.1;
@@ -487,11 +505,11 @@ impl Model {
                 let c = 1.0 - (d0[i] * d0[i] + d1[i] * d1[i]);
                 let s = ww / (-dw + (dw * dw + ww * c).sqrt());
                 let s = if ww > 0.0 { s } else { 0.0 };
-                (px - (1.0 - s) * d0[i], py - (1.0 - s) * d1[i])
-            });
-            (each(|i| inv[i].0), each(|i| inv[i].1))
+                (hx[i], hy[i]) = (px - (1.0 - s) * d0[i], py - (1.0 - s) * d1[i]);
+            }
+            (hx, hy)
         };
-        let hz: [f32; N] = each(|i| (1.0 - hx[i] * hx[i] - hy[i] * hy[i]).max(0.0).sqrt());
+        let hz = hz_of(hx, hy);
         // mdf::Lobe::d
         let (ex, ey) = (p.ex, p.ey);
         let r2: [f32; N] = each(|i| hx[i] * hx[i] + hy[i] * hy[i]);
@@ -499,11 +517,14 @@ impl Model {
             let e = (ex[i] * hx[i] * hx[i] + ey[i] * hy[i] * hy[i]) / r2[i];
             if r2[i] > 0.0 { e } else { ex[i] }
         });
-        // Lanes that take no specular raise ½ to 1.5: pow's fast path, never used.
+        // Lanes that take no specular raise ½ to 1.5: pow's fast path, never used. With the
+        // log2 of the far field's base, a lit gap lane raises its `hz` instead, also unused.
         let specular: [bool; N] = each(|i| yarn_lit[i] && !p.gap[i]);
-        let base = select(specular, each(|i| hz[i].max(1e-8)), [0.5; N]);
         let exponent = select(specular, exponent, [1.5; N]);
-        let pw = pow_lanes_inline(base, exponent);
+        let pw = match far {
+            Some(log) if undeformed => pow_of_log2(specular_base(yarn_lit, hz), log, exponent),
+            _ => pow_lanes_inline(specular_base(specular, hz), exponent),
+        };
         let spec: [f32; N] = each(|i| {
             let norm = p.norm[i];
             let fresnel = r_s + (1.0 - r_s) * pow5(1.0 - kh[i]);
@@ -523,6 +544,25 @@ impl Model {
         let zero = V3::splat(glam::Vec3::ZERO);
         V3::select(p.gap, V3::select(gap_lit, gap, zero), V3::select(yarn_lit, yarn, zero))
     }
+}
+
+/// Where a lane's light and view are both above the yarn (`brdf::eval`'s horizon test).
+#[inline(always)]
+fn yarn_lit<const N: usize>(n1: [f32; N], n2: [f32; N]) -> [bool; N] {
+    each(|i| !(n1[i] <= 0.0 || n2[i] <= 0.0))
+}
+
+/// The `z` of the half vector's preimage `(hx, hy)` under eq. 4, on the unit hemisphere.
+#[inline(always)]
+fn hz_of<const N: usize>(hx: [f32; N], hy: [f32; N]) -> [f32; N] {
+    each(|i| (1.0 - hx[i] * hx[i] - hy[i] * hy[i]).max(0.0).sqrt())
+}
+
+/// What `brdf::specular` raises to the lobe's exponent in the lanes `specular`, and ½ in the
+/// others.
+#[inline(always)]
+fn specular_base<const N: usize>(specular: [bool; N], hz: [f32; N]) -> [f32; N] {
+    select(specular, each(|i| hz[i].max(1e-8)), [0.5; N])
 }
 
 #[cfg(test)]

@@ -63,11 +63,32 @@ pub fn pow_lanes<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
 /// `pow16k/avx2/arrays16` 90 µs, `arrays32` 74 µs; aniso's frame −4%, phong's −4%).
 #[inline(always)]
 pub fn pow_lanes_inline<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
-    let hx: [i32; N] = each(|i| x[i].to_bits() as i32);
-    // `y`'s bits, read only by the common-path test at the end: made there, Phong's light
-    // took 0.25 M instructions more a frame (LLVM's schedule, not the arithmetic).
-    let hy: [i32; N] = each(|i| y[i].to_bits() as i32);
-    let iy: [i32; N] = each(|i| hy[i] & 0x7fff_ffff);
+    pow_of_log2(x, &log2_lanes(x), y)
+}
+
+/// The bit patterns of `x`, as `i32` lanes.
+#[inline(always)]
+fn bits<const N: usize>(x: [f32; N]) -> [i32; N] {
+    each(|i| x[i].to_bits() as i32)
+}
+
+/// libm's `log2 x` in `pow` as the sum `t1 + t2` of a head of 12 significant bits and a tail,
+/// lane by lane: the half of `pow` that reads `x` alone.
+///
+/// Lanes that raise one base to several exponents take it once ([`pow_of_log2`]): the fabric
+/// model's far field raises the half vector's `z` to each of its two lobes' exponents (and in
+/// `aniso` the near field's lobe too). Each is the same number `pow_lanes_inline` computes on
+/// its way, so the powers are the same bits.
+#[derive(Clone, Copy, Debug)]
+pub struct Log2<const N: usize> {
+    t1: [f32; N],
+    t2: [f32; N],
+}
+
+/// [`Log2`] of each lane of `x`.
+#[inline(always)]
+pub fn log2_lanes<const N: usize>(x: [f32; N]) -> Log2<N> {
+    let hx = bits(x);
 
     // log2(x) = n + log2(ax), ax in [sqrt(2)/2, sqrt(2)) by the interval choice k.
     let j: [i32; N] = each(|i| hx[i] & 0x007f_ffff);
@@ -112,6 +133,16 @@ pub fn pow_lanes_inline<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
     let t: [f32; N] = each(|i| n[i] as f32);
     let t1: [f32; N] = each(|i| keep(((z_h[i] + z_l[i]) + pick(DP_H, i)) + t[i], 0xffff_f000));
     let t2: [f32; N] = each(|i| z_l[i] - (((t1[i] - t[i]) - pick(DP_H, i)) - z_h[i]));
+    Log2 { t1, t2 }
+}
+
+/// `x^y` lane by lane from `log`, which must be [`log2_lanes`] of `x`: [`pow_lanes_inline`]'s
+/// second half, the same operations in the same order, so the same bits.
+#[inline(always)]
+pub fn pow_of_log2<const N: usize>(x: [f32; N], log: &Log2<N>, y: [f32; N]) -> [f32; N] {
+    let Log2 { t1, t2 } = log;
+    let hy = bits(y);
+    let iy: [i32; N] = each(|i| hy[i] & 0x7fff_ffff);
 
     // y·log2(x) = p_h + p_l, with y split so that y1·t1 is exact.
     let y1: [f32; N] = each(|i| keep(y[i], 0xffff_f000));
@@ -177,7 +208,9 @@ pub fn pow_lanes_inline<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
     // The common path: x positive, normal, finite, not 1; y finite, nonzero, |y| ≤ 2^27, and
     // none of the values libm answers directly (±1, 2, ½). Tested here, at its one use: at
     // the top, its 32 lanes lived through the whole function, spilled as packed bytes (the
-    // deferred modes' frames 0.3–1.1 M instructions more).
+    // deferred modes' frames 0.3–1.1 M instructions more). `x`'s bits are taken again here
+    // rather than kept from the log2: kept, they lived through `pow` (0.15 M a frame more).
+    let hx = bits(x);
     let common: [bool; N] = each(|i| {
         hx[i] >= 0x0080_0000
             && hx[i] < 0x7f80_0000
