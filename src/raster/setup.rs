@@ -248,6 +248,12 @@ pub fn run_binned<S: Shader>(
         .map(|(chunk, out)| {
             out.tris.clear();
             out.vary.clear();
+            // Room for every triangle of the chunk drawn whole (clipping may add a few, which
+            // the `Vec`s grow for): a frame's first batch otherwise grew its varyings by
+            // doubling, copying them 5–10 M instructions' worth in all (`woven render`'s one
+            // frame); later frames keep the room, and reserve nothing.
+            out.tris.reserve(chunk.len());
+            out.vary.reserve(3 * S::INTERPOLATED * chunk.len());
             out.nvary = S::INTERPOLATED;
             let mut stats = Stats::default();
             // Runs of `GROUP` triangles inside the clip volume are set up together where
