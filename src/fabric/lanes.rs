@@ -11,7 +11,7 @@
 
 use super::model::{FarField, Model};
 use crate::math::lanes::{V3, all, each, floor, is_finite, select, trunc_small};
-use crate::math::pow::{Log2, log2_lanes, pow_lanes_inline, pow_of_log2};
+use crate::math::pow::{Log2, log2_lanes, pow_of_log2};
 use crate::math::simd::Isa;
 use core::f32::consts::PI;
 
@@ -523,7 +523,12 @@ impl Model {
         let exponent = select(specular, exponent, [1.5; N]);
         let pw = match far {
             Some(log) if undeformed => pow_of_log2(specular_base(yarn_lit, hz), log, exponent),
-            _ => pow_lanes_inline(specular_base(specular, hz), exponent),
+            // `pow` from its halves in this order, not `pow_lanes_inline`, which takes the
+            // exponent's bits first: so scheduled, this light took 2 M instructions more.
+            _ => {
+                let base = specular_base(specular, hz);
+                pow_of_log2(base, &log2_lanes(base), exponent)
+            }
         };
         let spec: [f32; N] = each(|i| {
             let norm = p.norm[i];

@@ -63,7 +63,12 @@ pub fn pow_lanes<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
 /// `pow16k/avx2/arrays16` 90 µs, `arrays32` 74 µs; aniso's frame −4%, phong's −4%).
 #[inline(always)]
 pub fn pow_lanes_inline<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
-    pow_of_log2(x, &log2_lanes(x), y)
+    // `y`'s bits, read only by the common-path test at the end, taken first: after the log2
+    // (as [`pow_of_log2`] takes them), Phong's lights took 0.7 M instructions more a frame.
+    // LLVM's schedule, not the arithmetic; the fabric's lights measured the other way.
+    let hy = bits(y);
+    let log = log2_lanes(x);
+    exp2_of(x, &log, y, hy)
 }
 
 /// The bit patterns of `x`, as `i32` lanes.
@@ -140,8 +145,13 @@ pub fn log2_lanes<const N: usize>(x: [f32; N]) -> Log2<N> {
 /// second half, the same operations in the same order, so the same bits.
 #[inline(always)]
 pub fn pow_of_log2<const N: usize>(x: [f32; N], log: &Log2<N>, y: [f32; N]) -> [f32; N] {
+    exp2_of(x, log, y, bits(y))
+}
+
+/// [`pow_of_log2`] with `hy` the bits of `y`.
+#[inline(always)]
+fn exp2_of<const N: usize>(x: [f32; N], log: &Log2<N>, y: [f32; N], hy: [i32; N]) -> [f32; N] {
     let Log2 { t1, t2 } = log;
-    let hy = bits(y);
     let iy: [i32; N] = each(|i| hy[i] & 0x7fff_ffff);
 
     // y·log2(x) = p_h + p_l, with y split so that y1·t1 is exact.
