@@ -524,7 +524,8 @@ impl Model {
         let pw = match far {
             Some(log) if undeformed => pow_of_log2(specular_base(yarn_lit, hz), log, exponent),
             // `pow` from its halves in this order, not `pow_lanes_inline`, which takes the
-            // exponent's bits first: so scheduled, this light took 2 M instructions more.
+            // exponent's bits first: so scheduled, the fabric's light took about 2 M
+            // instructions more a frame.
             _ => {
                 let base = specular_base(specular, hz);
                 pow_of_log2(base, &log2_lanes(base), exponent)

@@ -64,7 +64,7 @@ pub fn pow_lanes<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
 #[inline(always)]
 pub fn pow_lanes_inline<const N: usize>(x: [f32; N], y: [f32; N]) -> [f32; N] {
     // `y`'s bits, read only by the common-path test at the end, taken first: after the log2
-    // (as [`pow_of_log2`] takes them), Phong's lights took 0.7 M instructions more a frame.
+    // (as [`pow_of_log2`] takes them), Phong's lights took 0.6 M instructions more a frame.
     // LLVM's schedule, not the arithmetic; the fabric's lights measured the other way.
     let hy = bits(y);
     let log = log2_lanes(x);

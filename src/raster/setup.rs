@@ -249,9 +249,9 @@ pub fn run_binned<S: Shader>(
             out.tris.clear();
             out.vary.clear();
             // Room for every triangle of the chunk drawn whole (clipping may add a few, which
-            // the `Vec`s grow for): a frame's first batch otherwise grew its varyings by
-            // doubling, copying them 5–10 M instructions' worth in all (`woven render`'s one
-            // frame); later frames keep the room, and reserve nothing.
+            // the `Vec`s grow for). Without it a pipeline's first frame grew each chunk's
+            // `Vec`s by doubling, 5–10 M instructions of copying in all, which every one-frame
+            // `woven render` paid; later frames keep the room and reserve nothing.
             out.tris.reserve(chunk.len());
             out.vary.reserve(3 * S::INTERPOLATED * chunk.len());
             out.nvary = S::INTERPOLATED;
