@@ -399,19 +399,20 @@ impl Model {
     #[inline(always)]
     #[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(mix <= 0)` is Model::brdf's test, NaN included
     pub fn brdf_lanes<const N: usize>(&self, p: &Points<N>, k1: V3<N>, k2: V3<N>, full: bool) -> V3<N> {
+        // The half vector, which the near field and both far-field lobes read.
+        let h = (k1 + k2).normalize_or_zero();
         let mixing: [bool; N] = each(|i| !(p.mix[i] <= 0.0));
         if !mixing.contains(&true) {
-            return self.brdf_near(p, k1, k2, None);
+            return self.brdf_near(p, k1, k2, h, None);
         }
         // The far field's lobes are undeformed: each raises the same base, the z of the half
         // vector itself, to its own exponent, so that base's log2 (half of `pow`) is taken
         // once for both, and for the near field's lobe where it is undeformed too (every lane
         // of `aniso`).
-        let h = (k1 + k2).normalize_or_zero();
         let far = log2_lanes(specular_base(yarn_lit(k1.z, k2.z), hz_of(h.x, h.y)));
-        let near = self.brdf_near(p, k1, k2, Some(&far));
+        let near = self.brdf_near(p, k1, k2, h, Some(&far));
         let m = p.mix;
-        let mixed = near.scale(each(|i| 1.0 - m[i])) + self.far_lanes(k1, k2, full, &far).scale(m);
+        let mixed = near.scale(each(|i| 1.0 - m[i])) + self.far_lanes(k1, k2, h, full, &far).scale(m);
         V3::select(mixing, mixed, near)
     }
 
@@ -425,14 +426,14 @@ impl Model {
     /// line, where it was compiled without the AVX2 of the batch that calls it (69 M
     /// instructions of a fabric frame at SSE width).
     #[inline(always)]
-    fn far_lanes<const N: usize>(&self, k1: V3<N>, k2: V3<N>, full: bool, log: &Log2<N>) -> V3<N> {
+    fn far_lanes<const N: usize>(&self, k1: V3<N>, k2: V3<N>, h: V3<N>, full: bool, log: &Log2<N>) -> V3<N> {
         let FarField { warp, weft, ao } = self.far_field(full);
         let [fw, ff, fg] = self.fractions;
         let warp = self
-            .far_lobe(true, warp, self.warp_color, ao, k1, k2, log)
+            .far_lobe(true, warp, self.warp_color, ao, [k1, k2, h], log)
             .scale([fw; N]);
         let weft = self
-            .far_lobe(false, weft, self.weft_color, ao, k1, k2, log)
+            .far_lobe(false, weft, self.weft_color, ao, [k1, k2, h], log)
             .scale([ff; N]);
         // The gap's term is `brdf_near`'s for gap lanes, Lambert, without the yarn's
         // specular that `brdf_near` would compute for every lane and then drop.
@@ -443,17 +444,16 @@ impl Model {
     }
 
     /// One yarn's term of [`Self::far_lanes`]: its widened lobe, undeformed, in every lane,
-    /// with `log` the log2 of its specular base ([`Self::brdf_lanes`]).
+    /// for the light, view and half vectors `[k1, k2, h]`, with `log` the log2 of its
+    /// specular base ([`Self::brdf_lanes`]).
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
     fn far_lobe<const N: usize>(
         &self,
         warp: bool,
         lobe: super::mdf::Lobe,
         color: glam::Vec3,
         ao: f32,
-        k1: V3<N>,
-        k2: V3<N>,
+        [k1, k2, h]: [V3<N>; 3],
         log: &Log2<N>,
     ) -> V3<N> {
         let p = Points {
@@ -467,20 +467,26 @@ impl Model {
             color: V3::splat(color),
             mix: [0.0; N],
         };
-        self.brdf_near(&p, k1, k2, Some(log))
+        self.brdf_near(&p, k1, k2, h, Some(log))
     }
 
-    /// [`Model::brdf`]'s near field for `N` points. `far` is the log2 of the far field's
-    /// specular base ([`Self::brdf_lanes`]), which is this lobe's too where every lane is
-    /// undeformed.
+    /// [`Model::brdf`]'s near field for `N` points, with `h` the half vector of `k1` and `k2`
+    /// (`(k1 + k2).normalize_or_zero()`). `far` is the log2 of the far field's specular base
+    /// ([`Self::brdf_lanes`]), which is this lobe's too where every lane is undeformed.
     #[inline(always)]
-    pub fn brdf_near<const N: usize>(&self, p: &Points<N>, k1: V3<N>, k2: V3<N>, far: Option<&Log2<N>>) -> V3<N> {
+    pub fn brdf_near<const N: usize>(
+        &self,
+        p: &Points<N>,
+        k1: V3<N>,
+        k2: V3<N>,
+        h: V3<N>,
+        far: Option<&Log2<N>>,
+    ) -> V3<N> {
         let (n1, n2) = (k1.z, k2.z);
         let yarn_lit = yarn_lit(n1, n2);
         let r_s = self.r_s;
 
         // brdf::specular: D at the preimage of h (eq. 4), Schlick's Fresnel, AS's denominator.
-        let h = (k1 + k2).normalize_or_zero();
         let k1h = k1.dot(h);
         let kh: [f32; N] = each(|i| k1h[i].max(1e-8));
         let (d0, d1) = p.d;
