@@ -420,9 +420,11 @@ impl Model {
     /// its deformation's variance, with the mean occlusion, summed in that order.
     ///
     /// The two lobes' terms written out, each [`Self::far_lobe`] inlined, so that LLVM shares
-    /// what they read of the directions alone (the half vector, `hz`, Fresnel, the
-    /// denominator, the diffuse term): a loop over the two kept them apart, 224 more of a
-    /// mixing batch's 1,433 instructions a light. A closure called twice was left out of
+    /// what they read of the directions alone (`hz`, Fresnel, the denominator, the diffuse
+    /// term): a loop over the two kept them apart, 224 more of a mixing batch's 1,433
+    /// instructions a light. The half vector `h` and its base's `log` come from
+    /// [`Self::brdf_lanes`], made once for the near field and both lobes: LLVM did not share
+    /// them across those calls. A closure called twice was left out of
     /// line, where it was compiled without the AVX2 of the batch that calls it (69 M
     /// instructions of a fabric frame at SSE width).
     #[inline(always)]
