@@ -91,8 +91,17 @@ pub fn bin_into(tris: &[Triangle], cfg: &RasterConfig, bins: &mut Bins) {
     let lists = &mut bins.lists;
     let tile = TileOf::new(cfg.tile);
     for (i, tri) in tris.iter().enumerate() {
-        for ty in tile.of(tri.y0)..=tile.of(tri.y1) {
-            for tx in tile.of(tri.x0)..=tile.of(tri.x1) {
+        let (tx0, tx1, ty0, ty1) = (tile.of(tri.x0), tile.of(tri.x1), tile.of(tri.y0), tile.of(tri.y1));
+        // Most triangles of a dense mesh lie in one tile (the bench scene's 48,386 touch 55,266
+        // tiles): for them one push, without the two loops' state, which LLVM kept on the
+        // stack. Setup and binning took 13.41 M instructions a frame with the loops alone,
+        // 12.53 M so.
+        if tx0 == tx1 && ty0 == ty1 {
+            lists[(ty0 * grid.tiles_x + tx0) as usize].push(i as u32);
+            continue;
+        }
+        for ty in ty0..=ty1 {
+            for tx in tx0..=tx1 {
                 lists[(ty * grid.tiles_x + tx) as usize].push(i as u32);
             }
         }
