@@ -10,7 +10,7 @@
 //!
 
 use super::model::{FarField, Model};
-use crate::math::lanes::{V3, all, each, floor, is_finite, select, trunc_small};
+use crate::math::lanes::{V3, all, each, floor, floor_rounded, is_finite, select, trunc_small};
 use crate::math::pow::{Log2, log2_lanes, pow_of_log2};
 use crate::math::simd::Isa;
 use core::f32::consts::PI;
@@ -81,6 +81,14 @@ fn div_by<const N: usize>(x: [f32; N], d: f32) -> [f32; N] {
     }
 }
 
+/// [`floor_rounded`] where `ROUND` (the copies compiled with SSE4.1), else [`floor`]: the same
+/// numbers either way. A function, not a closure, which LLVM may leave out of line without its
+/// caller's target features.
+#[inline(always)]
+fn floor_as<const ROUND: bool, const N: usize>(x: [f32; N]) -> [f32; N] {
+    if ROUND { floor_rounded(x) } else { floor(x) }
+}
+
 /// [`super::mdf::Lobe::norm`] of each lane's exponents.
 #[inline(always)]
 fn norm<const N: usize>(ex: [f32; N], ey: [f32; N]) -> [f32; N] {
@@ -103,10 +111,14 @@ fn uniform<const N: usize>(warp: [bool; N], index: [u32; N], seed: u32, extra: [
 
 /// The low 32 bits of `x as i64` for integer-valued `x` (`floor`'s), as SIMD converts them:
 /// through `i32` when every lane fits (`x as i64` is the same integer then), else lane by lane.
+///
+/// The test is an `all`: as `contains(&false)`, once the slub's knot came from `roundps`
+/// ([`floor_rounded`]), LLVM converted its 32 lanes one by one (`cvttss2si`), and the
+/// fabric's points took 20.28 M instructions a frame, not 17.87 M.
 #[inline(always)]
 fn low_bits<const N: usize>(x: [f32; N]) -> [u32; N] {
     let fits: [bool; N] = each(|i| x[i].abs() < 2_147_483_648.0);
-    if fits.contains(&false) {
+    if !all(fits) {
         each(|i| x[i] as i64 as u32)
     } else {
         each(|i| trunc_small(x[i]) as u32)
@@ -206,24 +218,39 @@ impl Model {
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
     #[inline(never)]
     fn points_avx2<const N: usize>(&self, u: [f32; N], v: [f32; N], cells: [f32; N], full: bool) -> Points<N> {
-        self.points(u, v, cells, full)
+        self.points_with::<N, true>(u, v, cells, full)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
     #[inline(never)]
     fn points_avx512<const N: usize>(&self, u: [f32; N], v: [f32; N], cells: [f32; N], full: bool) -> Points<N> {
-        self.points(u, v, cells, full)
+        self.points_with::<N, true>(u, v, cells, full)
     }
 
     /// [`Model::point`] for `N` points.
     #[inline(always)]
     pub fn points<const N: usize>(&self, u: [f32; N], v: [f32; N], cells: [f32; N], full: bool) -> Points<N> {
+        self.points_with::<N, false>(u, v, cells, full)
+    }
+
+    /// [`Model::points`], its floors taken as `ROUND` says: [`floor_rounded`] in the copies
+    /// compiled with SSE4.1, [`floor`] in the others (the same numbers). One `roundps` a
+    /// register for each of the four floors took the fabric's points from 20.08 M to 17.87 M
+    /// instructions a frame and aniso's from 8.85 M to 7.81 M (one light, 1 thread).
+    #[inline(always)]
+    fn points_with<const N: usize, const ROUND: bool>(
+        &self,
+        u: [f32; N],
+        v: [f32; N],
+        cells: [f32; N],
+        full: bool,
+    ) -> Points<N> {
         // weave::classify
         let g = &self.grid;
         let big_u: [f32; N] = each(|i| u[i] * g.ends);
         let big_v: [f32; N] = each(|i| v[i] * g.picks);
-        let (fi, fj) = (floor(big_u), floor(big_v));
+        let (fi, fj) = (floor_as::<ROUND, N>(big_u), floor_as::<ROUND, N>(big_v));
         let sigma_u: [f32; N] = div_by(each(|i| 2.0 * (big_u[i] - fi[i]) - 1.0), g.w_warp);
         let sigma_v: [f32; N] = div_by(each(|i| 2.0 * (big_v[i] - fj[i]) - 1.0), g.w_weft);
         let (warp_top, end, pick) = lookup(&self.pattern, fi, fj);
@@ -280,7 +307,7 @@ impl Model {
         let along_u: [f32; N] = each(|i| big_u[i] - s_f * if pl { sigma_u[i] } else { sigma_v[i] });
         let along_v: [f32; N] = each(|i| big_v[i] - s_f * if pl { sigma_v[i] } else { sigma_u[i] });
         let x: [f32; N] = each(|i| sh.n_s * if warp[i] { along_v[i] } else { along_u[i] });
-        let fx = floor(x);
+        let fx = floor_as::<ROUND, N>(x);
         let twisted: [f32; N] = each(|i| c_f[i] * (2.0 * (x[i] - fx[i]) - 1.0));
         let d0: [f32; N] = each(|i| if warp[i] { c_y[i] * sigma_u[i] } else { twisted[i] });
         let d1: [f32; N] = each(|i| if warp[i] { twisted[i] } else { c_y[i] * sigma_v[i] });
@@ -368,7 +395,7 @@ impl Model {
         if self.slub > 0.0 {
             let along = select(warp, big_v, big_u);
             let t: [f32; N] = each(|i| along[i] * self.slub_freq);
-            let k = floor(t);
+            let k = floor_as::<ROUND, N>(t);
             let s: [f32; N] = each(|i| {
                 let s = t[i] - k[i];
                 s * s * (3.0 - 2.0 * s)

@@ -58,6 +58,17 @@ pub fn floor<const N: usize>(x: [f32; N]) -> [f32; N] {
     })
 }
 
+/// [`floor`] as `f32::floor` a lane, for code compiled with SSE4.1 (woven's AVX2 and AVX-512
+/// copies), where LLVM lowers it to one `roundps` a register; [`floor`]'s adds and selects take
+/// about fifteen. Without SSE4.1 it is a call of libm's `floorf` a lane, so the baseline copies
+/// keep [`floor`]. The same numbers: IEEE 754's floor both (`floor_is_std_floor`), and
+/// `f32::floor` is what the scalar model takes. A quiet NaN comes out of either as it went
+/// in; only a signalling one, which no arithmetic result is, would come out quieted here.
+#[inline(always)]
+pub fn floor_rounded<const N: usize>(x: [f32; N]) -> [f32; N] {
+    each(|i| x[i].floor())
+}
+
 /// `x as i32` for `|x| < 2^31`, which the caller guarantees (NaN excluded): the one
 /// instruction that truncates (`cvttps2dq`). `as` must also saturate and send NaN to 0, and
 /// the compiler then converts lane by lane.
