@@ -94,8 +94,8 @@ pub fn bin_into(tris: &[Triangle], cfg: &RasterConfig, bins: &mut Bins) {
         let (tx0, tx1, ty0, ty1) = (tile.of(tri.x0), tile.of(tri.x1), tile.of(tri.y0), tile.of(tri.y1));
         // Most triangles of a dense mesh lie in one tile (the bench scene's 48,386 touch 55,266
         // tiles): for them one push, without the two loops' state, which LLVM kept on the
-        // stack. Setup and binning took 13.41 M instructions a frame with the loops alone,
-        // 12.53 M so.
+        // stack. Setup and binning of a bench-scene frame took 13.41 M instructions with the
+        // loops alone, 12.53 M so (callgrind, aniso, 1 thread).
         if tx0 == tx1 && ty0 == ty1 {
             lists[(ty0 * grid.tiles_x + tx0) as usize].push(i as u32);
             continue;
