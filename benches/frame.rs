@@ -305,17 +305,22 @@ fn gather<S: Shader<Vertex = woven::mesh::Vertex>>(
             (t, x, y, raster::gather::is_narrow(&batch.tris[t], x, y))
         })
         .collect();
+    let table: Vec<raster::gather::Source<'_>> = (0..batch.tris.len())
+        .map(|t| (&batch.tris[t], batch.vary_of(t)))
+        .collect();
     for simd in Simd::available() {
         let isa = simd.resolve().unwrap();
         c.bench_function(&format!("gather/{name}/{}", simd.name()), |b| {
             b.iter(|| {
                 let mut p = Pixels::<BATCH>::new();
                 let mut acc = 0.0;
+                // Checks every entry once; the lanes past a short chunk keep the last one's.
+                let mut src = raster::gather::Sources::<BATCH>::new(&table);
                 for chunk in pixels.chunks(BATCH) {
-                    let mut src = raster::gather::Sources::<BATCH>::new(&batch.tris[0], batch.vary_of(0));
                     for (i, &(t, x, y, narrow)) in chunk.iter().enumerate() {
                         (p.x[i], p.y[i]) = (x, y);
-                        src.set(i, &batch.tris[t], batch.vary_of(t), narrow);
+                        let flag = if narrow { raster::gather::NARROW } else { 0 };
+                        src.set(i, t as u32 | flag);
                     }
                     raster::gather::fill::<S, BATCH>(isa, &src, chunk.len(), &mut p);
                     acc += p.vary[0][0] + p.depth[chunk.len() - 1];

@@ -251,10 +251,10 @@ mod tests {
         // Gouraud's vertices, Blinn–Phong's lights, the sRGB encoder, the visibility pass's
         // blocks and the forward path's colour blocks, the shading pass's gather, the triangle
         // setup's groups of eight, the occlusion test, the visibility pass's and the forward
-        // blocks' loops, the shading pass's scan and its colours' writes, and the block walk's
-        // constants in their test. AVX-512: the first four and Blinn–Phong's lights, Phong's
-        // frame, the gather and the scan.
-        assert_eq!((avx2, avx512), (17, 8));
+        // blocks' loops, the shading pass's scan, its queue's groups of eight and its colours'
+        // writes, and the block walk's constants in their test. AVX-512: the first four and
+        // Blinn–Phong's lights, Phong's frame, the gather and the scan.
+        assert_eq!((avx2, avx512), (18, 8));
     }
 
     /// The family test on the signatures of the cores measured: this session's Zen 5 (family

@@ -24,64 +24,82 @@ use super::setup::Triangle;
 use super::{MAX_VARYINGS, Shader};
 use crate::math::simd::Isa;
 
-/// Where each lane of a batch comes from: the pixel's triangle, that triangle's varyings
-/// ([`super::setup::Batch::vary_of`]) and whether the pixel is *narrow*: covered by the
-/// triangle, with its edge values and its quad partners' all in `i32` range, so that they may
-/// be computed in `i32`.
+/// A triangle that lanes may come from, with its varyings
+/// ([`super::setup::Batch::vary_of`]).
+pub type Source<'a> = (&'a Triangle, &'a [f32]);
+
+/// The top bit of a lane's id ([`Sources::set`]): set where the pixel is *narrow*, covered by
+/// its triangle, with its edge values and its quad partners' all in `i32` range, so that they
+/// may be computed in `i32`. The rest of the id is the lane's entry in the table.
+pub const NARROW: u32 = 1 << 31;
+
+/// Where each lane of a batch comes from: a table of [`Source`]s (the deferred tile's drawn
+/// triangles) and each lane's id, its entry in the table and whether it is narrow
+/// ([`NARROW`]).
 ///
-/// Set a lane at a time as pixels join a batch (`tile::shade_visible`, where the pixel's id
-/// is at hand), and read by the gather eight lanes at a time as arrays. Looked up in the
-/// gather through a closure, a lane's source cost ~45 instructions a pixel there (clamps,
-/// bounds checks, copies of each lane's entry); set here, it costs about 30 in the scan and
-/// a few in the gather: 1.1 M (phong) to 1.4 M (fabric) fewer instructions a frame.
+/// The ids are what the visibility pass wrote at the pixels, so the scan hands a batch's
+/// lanes over as they are (`scan::Queue`), checked against the table 32 at a time in vector
+/// registers, and the gather looks up each lane's triangle and varyings itself. Looked up in
+/// the scan a pixel at a time, the entries cost some 16 instructions a pixel more: copied
+/// out and into the lanes, and a loop of their own.
 #[derive(Clone, Copy)]
 pub struct Sources<'a, const N: usize> {
-    tri: [&'a Triangle; N],
-    /// Each lane's first varying: `vary[i]` points at `len` or more floats that live for `'a`.
-    vary: [*const f32; N],
-    /// How many floats every lane's varyings hold at least: the invariant above, which
-    /// `set` checks.
+    table: &'a [Source<'a>],
+    /// Each lane's id: below `table.len()` but for [`NARROW`] (`set` and `set_all` check).
+    id: [u32; N],
+    /// How many floats every entry's varyings hold at least: the first's (`new` checks).
     len: usize,
-    narrow: [bool; N],
-    _vary: core::marker::PhantomData<&'a [f32]>,
 }
 
 impl<'a, const N: usize> Sources<'a, N> {
-    /// Every lane from `tri` and its varyings `vary`, and not narrow; the lanes set later must
-    /// bring as many varyings as `vary` has.
-    pub fn new(tri: &'a Triangle, vary: &'a [f32]) -> Self {
-        Sources {
-            tri: [tri; N],
-            vary: [vary.as_ptr(); N],
-            len: vary.len(),
-            narrow: [false; N],
-            _vary: core::marker::PhantomData,
-        }
+    /// Lanes from `table` (at least one entry, every entry with as many varyings as the first
+    /// or more), every lane from its first entry and not narrow.
+    pub fn new(table: &'a [Source<'a>]) -> Self {
+        assert!(!table.is_empty(), "a batch's lanes need a triangle to come from");
+        let len = table[0].1.len();
+        assert!(
+            table.iter().all(|d| d.1.len() >= len),
+            "a triangle's varyings are cut short"
+        );
+        assert!(table.len() <= NARROW as usize, "more triangles than the ids can name");
+        Sources { table, id: [0; N], len }
     }
 
-    /// Lane `i` from `tri`, its varyings `vary` (at least as many as [`Sources::new`]'s),
-    /// narrow or not.
+    /// Lane `i` from the table's entry `id & !NARROW`, narrow if `id` has [`NARROW`].
     #[inline(always)]
-    pub fn set(&mut self, i: usize, tri: &'a Triangle, vary: &'a [f32], narrow: bool) {
-        assert!(vary.len() >= self.len, "a triangle's varyings are cut short");
-        self.tri[i] = tri;
-        self.vary[i] = vary.as_ptr();
-        self.narrow[i] = narrow;
+    pub fn set(&mut self, i: usize, id: u32) {
+        assert!(
+            ((id & !NARROW) as usize) < self.table.len(),
+            "a lane's id is not in the table"
+        );
+        self.id[i] = id;
     }
 
-    /// How many varyings [`Sources::set`] asks of a lane: the first's.
+    /// Every lane's id at once, as [`Sources::set`] takes them.
+    #[inline(always)]
+    pub fn set_all(&mut self, ids: &[u32; N]) {
+        // One `or` of a comparison a lane, which LLVM keeps in vector registers.
+        let n = self.table.len() as u32;
+        let outside = ids.iter().fold(false, |out, &id| out | ((id & !NARROW) >= n));
+        assert!(!outside, "a lane's id is not in the table");
+        self.id = *ids;
+    }
+
+    /// How many varyings every lane has at least: the first entry's.
     #[inline(always)]
     pub fn varyings(&self) -> usize {
         self.len
     }
 
-    /// Lane `i`'s triangle, its varyings (the first [`Sources::new`]'s many) and whether it is
-    /// narrow.
+    /// Lane `i`'s triangle, its varyings (the first entry's many) and whether it is narrow.
     #[inline(always)]
     pub fn get(&self, i: usize) -> (&'a Triangle, &'a [f32], bool) {
-        // SAFETY: `vary[i]` points at `len` or more floats that live for `'a` (`set`).
-        let vary = unsafe { core::slice::from_raw_parts(self.vary[i], self.len) };
-        (self.tri[i], vary, self.narrow[i])
+        let id = self.id[i];
+        // SAFETY: every id is in the table but for its top bit (`set`, `set_all`).
+        let (tri, vary) = unsafe { *self.table.get_unchecked((id & !NARROW) as usize) };
+        // SAFETY: every entry's varyings are `len` or more (`new`).
+        unsafe { core::hint::assert_unchecked(vary.len() >= self.len) };
+        (tri, &vary[..self.len], id & NARROW != 0)
     }
 }
 
@@ -109,7 +127,7 @@ pub fn fill<S: Shader, const N: usize>(isa: Isa, src: &Sources<'_, N>, n: usize,
 
 /// Whether pixel `(x, y)` is narrow for `tri` ([`fill`]): covered by it, with its own and
 /// its quad partners' edge values in `i32` range. The visibility pass knows it without this
-/// test (`tile::NARROW`); tests and benches that make batches of their own ask here.
+/// test (`tile`'s block walk); tests and benches that make batches of their own ask here.
 pub fn is_narrow(tri: &Triangle, x: i32, y: i32) -> bool {
     let own = fragment::pixel_edges(tri, x, y);
     let [row, column] = fragment::partner_edges(tri, own, x, y);
@@ -152,7 +170,7 @@ pub fn rows<S: Shader, const N: usize>(src: &Sources<'_, N>, n: usize, p: &mut P
 mod avx2 {
     use super::super::fragment::{self, Pixels};
     use super::super::setup::Triangle;
-    use super::{MAX_VARYINGS, Shader, Sources};
+    use super::{MAX_VARYINGS, NARROW, Shader, Sources};
     use core::arch::x86_64::{
         __m256, __m256i, _mm_cmpgt_epi32, _mm_loadu_ps, _mm_maskload_ps, _mm_set1_epi32, _mm_setr_epi32,
         _mm256_add_epi32, _mm256_add_ps, _mm256_and_si256, _mm256_castps_si256, _mm256_castps128_ps256,
@@ -389,10 +407,16 @@ mod avx2 {
     /// SAFETY: `src.len` must be at least `3 · S::INTERPOLATED`.
     #[inline(always)]
     unsafe fn eight<S: Shader, const N: usize>(src: &Sources<'_, N>, g: usize, p: &mut Pixels<N>) {
-        let tris = *group(&src.tri, g);
-        let vertices = *group(&src.vary, g);
+        let ids = *group(&src.id, g);
+        let mut tris = [src.table[0].0; 8];
+        let mut vertices = [core::ptr::null::<f32>(); 8];
+        for l in 0..8 {
+            let (tri, vary, _) = src.get(g + l);
+            (tris[l], vertices[l]) = (tri, vary.as_ptr());
+        }
         let (x, y) = (*group(&p.x, g), *group(&p.y, g));
-        let narrow = crate::math::lanes::all(*group(&src.narrow, g));
+        // Every lane's top bit.
+        let narrow = ids.iter().fold(NARROW, |all, &id| all & id) != 0;
         for (l, tri) in tris.iter().enumerate() {
             p.front[g + l] = tri.front;
         }
@@ -533,11 +557,14 @@ mod tests {
                     }
                 }
                 seen[usize::from(narrow.iter().all(|&n| n))] += 1;
-                let of = |t: usize| &vary[3 * V * t..3 * V * (t + 1)];
+                let table: Vec<Source<'_>> = (0..tris.len())
+                    .map(|t| (&tris[t], &vary[3 * V * t..3 * V * (t + 1)]))
+                    .collect();
                 // The lanes past `n` keep another triangle's source, which no lane may read.
-                let mut src = Sources::<32>::new(&tris[39], of(39));
+                let mut src = Sources::<32>::new(&table);
+                src.set_all(&[39; 32]);
                 for (i, &(t, _, _)) in picks.iter().enumerate() {
-                    src.set(i, &tris[t], of(t), narrow[i]);
+                    src.set(i, t as u32 | if narrow[i] { NARROW } else { 0 });
                 }
                 let fill_in = |simd: Simd| {
                     let mut p = Pixels::<32>::new();
@@ -593,14 +620,37 @@ mod tests {
     }
 
     /// The gather reads each lane's varyings through a pointer, so both ends refuse varyings
-    /// too short: a lane with fewer than the first, and a batch with fewer than the shader's.
+    /// too short: a table entry with fewer than the first, and a batch with fewer than the
+    /// shader's; and no lane may name an entry outside the table.
     #[test]
     #[should_panic(expected = "cut short")]
-    fn a_lane_with_fewer_varyings_is_refused() {
+    fn an_entry_with_fewer_varyings_is_refused() {
         let tri = Triangle::for_test([[0, 0], [256, 0], [0, 256]]);
         let (long, short) = ([0.0; 12], [0.0; 9]);
-        let mut src = Sources::<8>::new(&tri, &long);
-        src.set(3, &tri, &short, true);
+        let _ = Sources::<8>::new(&[(&tri, &long[..]), (&tri, &short[..])]);
+    }
+
+    #[test]
+    #[should_panic(expected = "not in the table")]
+    fn a_lane_outside_the_table_is_refused() {
+        let tri = Triangle::for_test([[0, 0], [256, 0], [0, 256]]);
+        let vary = [0.0; 12];
+        let table = [(&tri, &vary[..]); 3];
+        let mut src = Sources::<8>::new(&table);
+        src.set(1, 2 | NARROW);
+        src.set(2, 3);
+    }
+
+    #[test]
+    #[should_panic(expected = "not in the table")]
+    fn a_batch_outside_the_table_is_refused() {
+        let tri = Triangle::for_test([[0, 0], [256, 0], [0, 256]]);
+        let vary = [0.0; 12];
+        let table = [(&tri, &vary[..]); 3];
+        let mut ids = [2 | NARROW; 8];
+        Sources::<8>::new(&table).set_all(&ids);
+        ids[5] = 3;
+        Sources::<8>::new(&table).set_all(&ids);
     }
 
     #[test]
@@ -608,7 +658,8 @@ mod tests {
     fn a_batch_with_fewer_varyings_than_the_shader_is_refused() {
         let tri = Triangle::for_test([[0, 0], [256, 0], [0, 256]]);
         let vary = [0.0; 3 * 7];
-        let src = Sources::<8>::new(&tri, &vary);
+        let table = [(&tri, &vary[..])];
+        let src = Sources::<8>::new(&table);
         fill::<Wide<8>, 8>(Isa::BASELINE, &src, 1, &mut Pixels::new());
     }
 }

@@ -33,6 +33,7 @@ pub mod gather;
 pub mod naive;
 pub mod occlude;
 pub mod quad32;
+pub mod scan;
 pub mod setup;
 pub mod step;
 pub mod target;

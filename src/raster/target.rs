@@ -145,7 +145,7 @@ fn cleared_in(depth: &[f32]) -> u32 {
 pub fn write_colors<const N: usize>(
     isa: crate::math::simd::Isa,
     c: &V3<N>,
-    at: &[usize; N],
+    at: &[u32; N],
     n: usize,
     color: &mut [Vec3],
 ) {
@@ -156,13 +156,13 @@ pub fn write_colors<const N: usize>(
     if isa.avx2() {
         while k + 8 <= n {
             if at[k + 7] == at[k] + 7 {
-                let to = &mut color[at[k]..at[k] + 8];
+                let to = &mut color[at[k] as usize..at[k] as usize + 8];
                 // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`);
                 // `k + 8 ≤ n ≤ N` lanes are read, and `to` is eight colours.
                 unsafe { avx2::eight(c, k, to) };
             } else {
                 for j in k..k + 8 {
-                    color[at[j]] = c.lane(j);
+                    color[at[j] as usize] = c.lane(j);
                 }
             }
             k += 8;
@@ -170,7 +170,7 @@ pub fn write_colors<const N: usize>(
     }
     let _ = isa;
     for j in k..n {
-        color[at[j]] = c.lane(j);
+        color[at[j] as usize] = c.lane(j);
     }
 }
 
@@ -379,19 +379,19 @@ mod tests {
                 core::array::from_fn(|_| unit()),
                 core::array::from_fn(|_| unit()),
             );
-            let mut at = [0usize; 32];
-            let mut next = (unit() * 5.0) as usize;
+            let mut at = [0u32; 32];
+            let mut next = (unit() * 5.0) as u32;
             for a in &mut at {
                 *a = next;
                 // Mostly the next pixel, sometimes a gap (a row's end, a hidden pixel).
-                next += if unit() < 0.9 { 1 } else { 2 + (unit() * 40.0) as usize };
+                next += if unit() < 0.9 { 1 } else { 2 + (unit() * 40.0) as u32 };
             }
             for g in (0..n.saturating_sub(7)).step_by(8) {
                 seen[usize::from(at[g + 7] - at[g] == 7)] += 1;
             }
-            let mut want = vec![Vec3::splat(-1.0); at[31] + 9];
+            let mut want = vec![Vec3::splat(-1.0); at[31] as usize + 9];
             for k in 0..n {
-                want[at[k]] = c.lane(k);
+                want[at[k] as usize] = c.lane(k);
             }
             for simd in Simd::available() {
                 let mut got = vec![Vec3::splat(-1.0); want.len()];

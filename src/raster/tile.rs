@@ -19,6 +19,7 @@ use super::fragment::{self, LaneFloats, Pixels, Target};
 use super::gather;
 use super::occlude;
 use super::quad32;
+use super::scan;
 use super::setup::{Batch, Triangle};
 use super::step::{self, Step, Stepper, Stepper32};
 use super::target::{Buffers, Clear, cleared, resolve_row};
@@ -161,7 +162,7 @@ const fn uncleared<S: Shader>() -> bool {
 /// [`NARROW`]), so that the shading pass finds a pixel's triangle and varyings with one lookup.
 /// Through the batch and the triangle's index in it, it was three bounds-checked lookups and a
 /// product, ~50 instructions a pixel of the gather.
-type Drawn<'a> = (&'a Triangle, &'a [f32]);
+type Drawn<'a> = gather::Source<'a>;
 
 /// `v`'s allocation as an empty table of any lifetime: a worker keeps one from tile to tile,
 /// and from frame to frame, without holding on to a frame's triangles. `collect` reuses the
@@ -179,11 +180,11 @@ fn recycle<'b>(mut v: Vec<Drawn<'_>>) -> Vec<Drawn<'b>> {
 /// model and `pow`) are shared by twice the pixels.
 pub const BATCH: usize = 32;
 const _: () = assert!(BATCH >= 1 && BATCH <= 32);
-/// The top bit of an id: set where the block walk wrote it, which runs only where every edge
-/// value it reads fits in `i32` (`block::visible`). Its blocks hold each pixel it covers
-/// with the pixel's quad partners, so the shading pass may evaluate those in `i32` too
-/// ([`gather::fill`]).
-const NARROW: u32 = 1 << 31;
+/// The top bit of an id ([`gather::NARROW`]): set where the block walk wrote it, which runs
+/// only where every edge value it reads fits in `i32` (`block::visible`). Its blocks hold each
+/// pixel it covers with the pixel's quad partners, so the shading pass may evaluate those in
+/// `i32` too ([`gather::fill`]).
+const NARROW: u32 = gather::NARROW;
 
 /// Draws tile `t`'s triangles into `buf` (row-major within the tile): the batches in order,
 /// each batch's list in order, which is submission order. `drawn` is the worker's table
@@ -404,7 +405,7 @@ fn shade_visible<S: Shader>(
         // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
         return unsafe { shade_visible_avx2(shader, drawn, rect, target, ids) };
     }
-    shade_visible_with(shader, drawn, rect, target, ids)
+    shade_visible_with::<S, false>(shader, drawn, rect, target, ids)
 }
 
 /// [`shade_visible`] in AVX-512.
@@ -417,7 +418,7 @@ fn shade_visible_avx512<S: Shader>(
     target: &mut Target<'_>,
     ids: &[u32],
 ) -> u64 {
-    shade_visible_with(shader, drawn, rect, target, ids)
+    shade_visible_with::<S, true>(shader, drawn, rect, target, ids)
 }
 
 /// [`shade_visible`] in AVX2.
@@ -430,12 +431,17 @@ fn shade_visible_avx2<S: Shader>(
     target: &mut Target<'_>,
     ids: &[u32],
 ) -> u64 {
-    shade_visible_with(shader, drawn, rect, target, ids)
+    shade_visible_with::<S, true>(shader, drawn, rect, target, ids)
 }
 
-/// [`shade_visible`]'s scan and batches, in the instruction set of its caller.
+/// [`shade_visible`]'s scan and batches, in the instruction set of its caller (`AVX2`: one
+/// that has it).
+///
+/// The scan finds a row's visible pixels 32 at a time by a mask of their depths, and queues
+/// them eight neighbours at a time ([`scan::Queue`]); each batch is the next [`BATCH`] of
+/// them in that order, its lanes' sources looked up from their ids as it is shaded.
 #[inline(always)]
-fn shade_visible_with<S: Shader>(
+fn shade_visible_with<S: Shader, const AVX2: bool>(
     shader: &S,
     drawn: &[Drawn<'_>],
     rect: TileRect,
@@ -443,68 +449,75 @@ fn shade_visible_with<S: Shader>(
     ids: &[u32],
 ) -> u64 {
     // No triangle walked, no pixel written.
-    let Some(&none) = drawn.first() else {
+    if drawn.is_empty() {
         return 0;
-    };
+    }
     let mut lanes = Pixels::<BATCH>::new();
-    // Each pixel's index in the tile's buffers, and its triangle: looked up as the pixel
-    // joins the batch, where its id is at hand.
-    let mut at = [0usize; BATCH];
-    let mut src = gather::Sources::<BATCH>::new(none.0, none.1);
-    // Once a tile, not as each pixel joins a batch (`gather::Sources::set`): a tile's
-    // triangles come from batches of one shader, whose varyings are as long.
-    assert!(
-        drawn.iter().all(|d| d.1.len() >= none.1.len()),
-        "a triangle's varyings are cut short"
-    );
+    let mut queue = scan::Queue::default();
+    // A tile's triangles come from batches of one shader, whose varyings are as long (which
+    // `Sources::new` checks once a tile).
+    let mut src = gather::Sources::<BATCH>::new(drawn);
     let mut c = V3::splat(glam::Vec3::ZERO);
-    let mut flush = |lanes: &mut Pixels<BATCH>,
-                     at: &[usize; BATCH],
-                     src: &gather::Sources<'_, BATCH>,
-                     n: usize,
-                     color: &mut [glam::Vec3]| {
-        gather::fill::<S, BATCH>(shader.isa(), src, n, lanes);
-        shader.pixels(lanes, u32::MAX >> (32 - n), &mut c);
-        super::target::write_colors(shader.isa(), &c, at, n, color);
+    let mut batch = Batched {
+        shader,
+        src: &mut src,
+        lanes: &mut lanes,
+        c: &mut c,
     };
-    let mut n = 0;
     let mut shaded = 0;
     for y in rect.y0..rect.y1 {
         let start = target.index(rect.x0, y);
-        let row_ids = &ids[start..start + rect.width()];
         // The pixels of the row that some triangle reached (the others' ids were never
-        // written), left to right, found 32 at a time by a mask of their depths: a plain loop
-        // over its bits, where an iterator cost twice the instructions a pixel.
-        let runs = target.depth[start..start + rect.width()]
-            .chunks(32)
-            .zip(row_ids.chunks(32));
-        for (run, (depth, run_ids)) in runs.enumerate() {
-            let mut mask = !cleared(depth) & u32::MAX >> (32 - depth.len());
+        // written), 32 at a time by a mask of their depths, each eight of them with one
+        // queued together.
+        let runs = target.depth[start..start + rect.width()].chunks(32);
+        for (run, depth) in runs.enumerate() {
+            let mask = !cleared(depth) & u32::MAX >> (32 - depth.len());
             shaded += u64::from(mask.count_ones());
-            while mask != 0 {
-                let j = mask.trailing_zeros() as usize;
-                mask &= mask - 1;
-                // SAFETY: the mask has bits below `depth.len()` only, and `run_ids` is as long.
-                let id = unsafe { *run_ids.get_unchecked(j) };
-                let k = 32 * run + j;
-                let (tri, vary) = drawn[(id & !NARROW) as usize];
-                // SAFETY: the batch is flushed as it fills, and every varyings' length was
-                // checked above: what `set` and the writes would check, a pixel at a time.
-                unsafe { core::hint::assert_unchecked(n < BATCH && vary.len() >= src.varyings()) };
-                (lanes.x[n], lanes.y[n], at[n]) = (rect.x0 + k as i32, y, start + k);
-                src.set(n, tri, vary, id & NARROW != 0);
-                n += 1;
-                if n == BATCH {
-                    flush(&mut lanes, &at, &src, n, target.color);
-                    n = 0;
+            let mut rest = mask;
+            while rest != 0 {
+                let eight = rest.trailing_zeros() / 8 * 8;
+                rest &= !(0xff << eight);
+                let k = 32 * run + eight as usize;
+                queue.push::<AVX2>(ids, start + k, mask >> eight & 0xff, rect.x0 + k as i32, y);
+                if queue.full() {
+                    batch.flush(&queue, BATCH, target.color);
+                    queue.rest();
                 }
             }
         }
     }
-    if n > 0 {
-        flush(&mut lanes, &at, &src, n, target.color);
+    if !queue.is_empty() {
+        batch.flush(&queue, queue.len(), target.color);
     }
     shaded
+}
+
+/// What the shading pass keeps from batch to batch: the shader, the lanes and the colours
+/// they give.
+struct Batched<'s, 'a, S> {
+    shader: &'s S,
+    src: &'s mut gather::Sources<'a, BATCH>,
+    lanes: &'s mut Pixels<BATCH>,
+    c: &'s mut V3<BATCH>,
+}
+
+impl<S: Shader> Batched<'_, '_, S> {
+    /// Shades the queue's first `n` pixels and writes their colours. Every slot of the
+    /// queue's first batch holds an id of this tile's (`scan::Queue`), so the lanes from `n`
+    /// on are as sound as the others, and unread.
+    ///
+    /// A function and not a closure: a closure is compiled without its caller's target
+    /// features unless it is inlined, and this one was not (its copies took SSE's moves).
+    #[inline(always)]
+    fn flush(&mut self, queue: &scan::Queue, n: usize, color: &mut [glam::Vec3]) {
+        self.src.set_all(queue.batch_id());
+        self.lanes.x.copy_from_slice(&queue.x[..BATCH]);
+        self.lanes.y.copy_from_slice(&queue.y[..BATCH]);
+        gather::fill::<S, BATCH>(self.shader.isa(), self.src, n, self.lanes);
+        self.shader.pixels(self.lanes, u32::MAX >> (32 - n), self.c);
+        super::target::write_colors(self.shader.isa(), self.c, queue.batch_at(), n, color);
+    }
 }
 
 /// How far down a tile's list [`prefetch`] reaches: a walk takes a few hundred cycles, a
