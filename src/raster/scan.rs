@@ -6,8 +6,9 @@
 //! does, and the queue keeps those pixels' ids, positions and buffer indices in that order.
 //! With AVX2 the eight are compacted in registers: a table gives the places of the set bits,
 //! and one permute moves those ids to the front. A pixel at a time, the scan cost 24
-//! instructions a visible pixel (a bit found, an id loaded, six stores, the batch's count);
-//! eight at a time it is about two a pixel, and the pixels and their order are the same.
+//! instructions a visible pixel (a bit found, an id loaded, its triangle looked up, six
+//! stores, the batch's count); eight at a time it is some 53 a group, under 7 a pixel on the
+//! bench scene, and the pixels and their order are the same.
 
 use super::tile::BATCH;
 
