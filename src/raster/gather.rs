@@ -61,6 +61,7 @@ impl<'a, const N: usize> Sources<'a, N> {
             table.iter().all(|d| d.1.len() >= len),
             "a triangle's varyings are cut short"
         );
+        // So that an id can name every entry, and `set_all`'s count of them is a `u32`.
         assert!(table.len() <= NARROW as usize, "more triangles than the ids can name");
         Sources { table, id: [0; N], len }
     }
@@ -630,27 +631,24 @@ mod tests {
         let _ = Sources::<8>::new(&[(&tri, &long[..]), (&tri, &short[..])]);
     }
 
+    /// An id names its entry whether narrow or not, and one past the table's end is refused,
+    /// a lane at a time and a batch at once.
     #[test]
-    #[should_panic(expected = "not in the table")]
-    fn a_lane_outside_the_table_is_refused() {
+    fn ids_outside_the_table_are_refused() {
         let tri = Triangle::for_test([[0, 0], [256, 0], [0, 256]]);
         let vary = [0.0; 12];
         let table = [(&tri, &vary[..]); 3];
         let mut src = Sources::<8>::new(&table);
         src.set(1, 2 | NARROW);
-        src.set(2, 3);
-    }
-
-    #[test]
-    #[should_panic(expected = "not in the table")]
-    fn a_batch_outside_the_table_is_refused() {
-        let tri = Triangle::for_test([[0, 0], [256, 0], [0, 256]]);
-        let vary = [0.0; 12];
-        let table = [(&tri, &vary[..]); 3];
+        src.set(2, 2);
+        assert_eq!((src.get(1).2, src.get(2).2, src.get(0).2), (true, false, false));
         let mut ids = [2 | NARROW; 8];
-        Sources::<8>::new(&table).set_all(&ids);
+        src.set_all(&ids);
+        let refused = |f: &dyn Fn()| std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).is_err();
+        assert!(refused(&|| Sources::<8>::new(&table).set(2, 3)));
+        assert!(refused(&|| Sources::<8>::new(&table).set(2, 3 | NARROW)));
         ids[5] = 3;
-        Sources::<8>::new(&table).set_all(&ids);
+        assert!(refused(&|| Sources::<8>::new(&table).set_all(&ids)));
     }
 
     #[test]

@@ -11,6 +11,7 @@
 //! bench scene, and the pixels and their order are the same.
 
 use super::tile::BATCH;
+use crate::math::simd::Isa;
 
 /// What a [`Queue`] holds: a batch, and the seven more pixels that a group of eight can bring
 /// past it.
@@ -88,19 +89,21 @@ impl Queue {
 
     /// Queues the pixels `ids[from + j]` for each bit `j` set in `bits` (below 256), lowest
     /// first: pixel `from + j` of the tile's buffers is `(x + j, y)` on screen. The queue must
-    /// not be [`Queue::full`].
+    /// not be [`Queue::full`]. With AVX2 (`isa`) the eight at once where all eight ids are
+    /// there, else a bit at a time.
     #[inline(always)]
-    pub fn push<const AVX2: bool>(&mut self, ids: &[u32], from: usize, bits: u32, x: i32, y: i32) {
+    pub fn push(&mut self, isa: Isa, ids: &[u32], from: usize, bits: u32, x: i32, y: i32) {
         assert!(bits < 256 && !self.full());
         #[cfg(target_arch = "x86_64")]
-        if AVX2 {
+        if isa.avx2() {
             if let Some(eight) = ids.get(from..from + 8) {
                 let eight: &[u32; 8] = eight.try_into().expect("eight ids");
-                // SAFETY: `AVX2` is set only where the CPU has it (`tile::shade_visible`).
+                // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
                 unsafe { avx2::push(self, eight, from, bits, x, y) };
                 return;
             }
         }
+        let _ = isa;
         let mut rest = bits;
         while rest != 0 {
             let j = rest.trailing_zeros() as usize;
@@ -182,7 +185,7 @@ mod tests {
     fn the_set_bits_are_queued_in_order() {
         let mut rng = XorShift32(0x5ca1_0008);
         let ids: Vec<u32> = (0..61).map(|_| rng.bits()).collect();
-        let avx2 = Simd::available().contains(&Simd::Avx2);
+        let isa = Simd::Avx2.resolve().unwrap_or(Isa::BASELINE);
         for bits in 0..256u32 {
             for from in [0, 13, 53, 55] {
                 let bits = if from + 8 > ids.len() {
@@ -198,12 +201,8 @@ mod tests {
                     len: 5,
                     ..Queue::default()
                 };
-                want.push::<false>(&ids, from, bits, 100 + from as i32, 7);
-                if avx2 {
-                    got.push::<true>(&ids, from, bits, 100 + from as i32, 7);
-                } else {
-                    got.push::<false>(&ids, from, bits, 100 + from as i32, 7);
-                }
+                want.push(Isa::BASELINE, &ids, from, bits, 100 + from as i32, 7);
+                got.push(isa, &ids, from, bits, 100 + from as i32, 7);
                 let places: Vec<usize> = (0..8).filter(|j| bits >> j & 1 != 0).collect();
                 assert_eq!(want.len(), 5 + places.len());
                 for (n, &j) in places.iter().enumerate() {
@@ -235,7 +234,7 @@ mod tests {
         let mut q = Queue::default();
         for from in (0..40).step_by(8) {
             if !q.full() {
-                q.push::<false>(&ids, from, 0xff, from as i32, 0);
+                q.push(Isa::BASELINE, &ids, from, 0xff, from as i32, 0);
             }
         }
         assert!(q.full());
@@ -245,7 +244,7 @@ mod tests {
             len: 29,
             ..Queue::default()
         };
-        q.push::<false>(&ids, 8, 0b1011_0110, 8, 0);
+        q.push(Isa::BASELINE, &ids, 8, 0b1011_0110, 8, 0);
         assert!(q.full());
         assert_eq!(q.batch_at()[29..], [9, 10, 12]);
         q.rest();

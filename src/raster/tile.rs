@@ -405,7 +405,7 @@ fn shade_visible<S: Shader>(
         // SAFETY: an `Isa` says AVX2 only where the CPU has it (`math::simd`).
         return unsafe { shade_visible_avx2(shader, drawn, rect, target, ids) };
     }
-    shade_visible_with::<S, false>(shader, drawn, rect, target, ids)
+    shade_visible_with(shader, drawn, rect, target, ids)
 }
 
 /// [`shade_visible`] in AVX-512.
@@ -418,7 +418,7 @@ fn shade_visible_avx512<S: Shader>(
     target: &mut Target<'_>,
     ids: &[u32],
 ) -> u64 {
-    shade_visible_with::<S, true>(shader, drawn, rect, target, ids)
+    shade_visible_with(shader, drawn, rect, target, ids)
 }
 
 /// [`shade_visible`] in AVX2.
@@ -431,17 +431,16 @@ fn shade_visible_avx2<S: Shader>(
     target: &mut Target<'_>,
     ids: &[u32],
 ) -> u64 {
-    shade_visible_with::<S, true>(shader, drawn, rect, target, ids)
+    shade_visible_with(shader, drawn, rect, target, ids)
 }
 
-/// [`shade_visible`]'s scan and batches, in the instruction set of its caller (`AVX2`: one
-/// that has it).
+/// [`shade_visible`]'s scan and batches, in the instruction set of its caller.
 ///
 /// The scan finds a row's visible pixels 32 at a time by a mask of their depths, and queues
 /// them eight neighbours at a time ([`scan::Queue`]); each batch is the next [`BATCH`] of
 /// them in that order, its lanes' sources looked up from their ids as it is shaded.
 #[inline(always)]
-fn shade_visible_with<S: Shader, const AVX2: bool>(
+fn shade_visible_with<S: Shader>(
     shader: &S,
     drawn: &[Drawn<'_>],
     rect: TileRect,
@@ -464,7 +463,7 @@ fn shade_visible_with<S: Shader, const AVX2: bool>(
         lanes: &mut lanes,
         c: &mut c,
     };
-    let mut shaded = 0;
+    let (isa, mut shaded) = (shader.isa(), 0);
     for y in rect.y0..rect.y1 {
         let start = target.index(rect.x0, y);
         // The pixels of the row that some triangle reached (the others' ids were never
@@ -479,7 +478,7 @@ fn shade_visible_with<S: Shader, const AVX2: bool>(
                 let eight = rest.trailing_zeros() / 8 * 8;
                 rest &= !(0xff << eight);
                 let k = 32 * run + eight as usize;
-                queue.push::<AVX2>(ids, start + k, mask >> eight & 0xff, rect.x0 + k as i32, y);
+                queue.push(isa, ids, start + k, mask >> eight & 0xff, rect.x0 + k as i32, y);
                 if queue.full() {
                     batch.flush(&queue, BATCH, target.color);
                     queue.rest();
