@@ -24,11 +24,11 @@ const SLOTS: usize = BATCH + 8;
 /// sound to gather (`gather::Sources::set_all`), and what they give goes unread.
 pub struct Queue {
     /// Each pixel's id (what the visibility pass wrote).
-    pub id: [u32; SLOTS],
-    pub x: [i32; SLOTS],
-    pub y: [i32; SLOTS],
+    id: [u32; SLOTS],
+    x: [i32; SLOTS],
+    y: [i32; SLOTS],
     /// Each pixel's index in the tile's buffers.
-    pub at: [u32; SLOTS],
+    at: [u32; SLOTS],
     len: usize,
 }
 
@@ -69,7 +69,14 @@ impl Queue {
         self.id[..BATCH].try_into().expect("a batch of ids")
     }
 
-    /// The indices of the first batch.
+    /// The screen positions of the first batch.
+    #[inline(always)]
+    pub fn batch_xy(&self) -> (&[i32; BATCH], &[i32; BATCH]) {
+        let x = self.x[..BATCH].try_into().expect("a batch of columns");
+        (x, self.y[..BATCH].try_into().expect("a batch of rows"))
+    }
+
+    /// The indices in the tile's buffers of the first batch.
     #[inline(always)]
     pub fn batch_at(&self) -> &[u32; BATCH] {
         self.at[..BATCH].try_into().expect("a batch of indices")

@@ -511,8 +511,8 @@ impl<S: Shader> Batched<'_, '_, S> {
     #[inline(always)]
     fn flush(&mut self, queue: &scan::Queue, n: usize, color: &mut [glam::Vec3]) {
         self.src.set_all(queue.batch_id());
-        self.lanes.x.copy_from_slice(&queue.x[..BATCH]);
-        self.lanes.y.copy_from_slice(&queue.y[..BATCH]);
+        let (x, y) = queue.batch_xy();
+        (self.lanes.x, self.lanes.y) = (*x, *y);
         gather::fill::<S, BATCH>(self.shader.isa(), self.src, n, self.lanes);
         self.shader.pixels(self.lanes, u32::MAX >> (32 - n), self.c);
         super::target::write_colors(self.shader.isa(), self.c, queue.batch_at(), n, color);
