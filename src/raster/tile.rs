@@ -451,17 +451,14 @@ fn shade_visible_with<S: Shader>(
     if drawn.is_empty() {
         return 0;
     }
-    let mut lanes = Pixels::<BATCH>::new();
     let mut queue = scan::Queue::default();
-    // A tile's triangles come from batches of one shader, whose varyings are as long (which
-    // `Sources::new` checks once a tile).
-    let mut src = gather::Sources::<BATCH>::new(drawn);
-    let mut c = V3::splat(glam::Vec3::ZERO);
     let mut batch = Batched {
         shader,
-        src: &mut src,
-        lanes: &mut lanes,
-        c: &mut c,
+        // A tile's triangles come from batches of one shader, whose varyings are as long
+        // (which `Sources::new` checks once a tile).
+        src: gather::Sources::new(drawn),
+        lanes: Pixels::new(),
+        c: V3::splat(glam::Vec3::ZERO),
     };
     let (isa, mut shaded) = (shader.isa(), 0);
     for y in rect.y0..rect.y1 {
@@ -496,9 +493,9 @@ fn shade_visible_with<S: Shader>(
 /// they give.
 struct Batched<'s, 'a, S> {
     shader: &'s S,
-    src: &'s mut gather::Sources<'a, BATCH>,
-    lanes: &'s mut Pixels<BATCH>,
-    c: &'s mut V3<BATCH>,
+    src: gather::Sources<'a, BATCH>,
+    lanes: Pixels<BATCH>,
+    c: V3<BATCH>,
 }
 
 impl<S: Shader> Batched<'_, '_, S> {
@@ -513,9 +510,9 @@ impl<S: Shader> Batched<'_, '_, S> {
         self.src.set_all(queue.batch_id());
         let (x, y) = queue.batch_xy();
         (self.lanes.x, self.lanes.y) = (*x, *y);
-        gather::fill::<S, BATCH>(self.shader.isa(), self.src, n, self.lanes);
-        self.shader.pixels(self.lanes, u32::MAX >> (32 - n), self.c);
-        super::target::write_colors(self.shader.isa(), self.c, queue.batch_at(), n, color);
+        gather::fill::<S, BATCH>(self.shader.isa(), &self.src, n, &mut self.lanes);
+        self.shader.pixels(&self.lanes, u32::MAX >> (32 - n), &mut self.c);
+        super::target::write_colors(self.shader.isa(), &self.c, queue.batch_at(), n, color);
     }
 }
 
