@@ -17,7 +17,7 @@
 //!   floor, read straight from the buffer, so nothing has to be kept up to date as triangles
 //!   are drawn (a hierarchical depth buffer would have to be). A row at a time, four depths an
 //!   instruction (eight with AVX2), with an answer at the first row that holds a nearer depth
-//!   (with AVX2, up to 8 wide, after every row: see `avx2::at_most`).
+//!   (with AVX2, up to 16 wide, after every row: see `avx2::at_most`).
 //!
 //! On that frame the test skips 35k of the 59k walks, at about 100 instructions a walk; the
 //! tile stage went from 101.0 M to 78.4 M instructions (callgrind, 1 thread). The naive
@@ -70,7 +70,7 @@ pub fn depth_floor(tri: &Triangle) -> f32 {
 /// Whether every depth in `target` over the rows `y0..=y1` and the columns `x0..=x1 | 1`
 /// (`x0` even, both inside the target's window) is at most `floor`; the answer comes as soon as
 /// a row holds a depth beyond it, which for a visible triangle is usually the first (with
-/// AVX2, a walk up to 8 wide reads all its rows first).
+/// AVX2, a walk up to 16 wide reads all its rows first).
 ///
 /// Each row is read four depths at a time and then two (rows are padded so that both fit);
 /// with AVX2, eight at a time and a masked tail.
@@ -141,9 +141,10 @@ mod imp {
 /// load and one compare, where SSE2 takes a loop of four-wide loads and a pair. The lanes past
 /// `n` are masked off in the load, which reads nothing there, and in the compare's bits.
 ///
-/// Up to 8 wide the rows' compares are ORed and tested once, after the last row: most walks
-/// are hidden and read every row anyway, and a test a row, like the loads' loop for a
-/// triangle's width, was a branch that the bench scene's triangles mispredicted.
+/// Up to 16 wide (one load a row up to 8, two past it) the rows' compares are ORed and tested
+/// once, after the last row: most walks are hidden and read every row anyway, and a test a
+/// row, like the loads' loop for a triangle's width, was a branch that the bench scene's
+/// triangles mispredicted.
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use core::arch::x86_64::{
@@ -171,8 +172,9 @@ mod avx2 {
         let keep = (1u32 << rest) - 1;
         // SAFETY: row `r` is `depth[start + r·stride..][..n]`, inside `depth` by the assertion;
         // each full load reads 8 depths of it, and each masked load only its lanes below `n`
-        // (up to 8 wide) or its last `rest`. The row pointer steps past the last row unread,
-        // so it steps with `wrapping_add`, which may leave the buffer.
+        // (up to 8 wide), its lanes from 8 on below `n` (up to 16) or its last `rest`. The row
+        // pointer steps past the last row unread, so it steps with `wrapping_add`, which may
+        // leave the buffer.
         unsafe {
             let mut row = depth.as_ptr().add(start);
             if n <= 8 {
@@ -186,6 +188,24 @@ mod avx2 {
                     row = row.wrapping_add(stride);
                 }
                 return _mm256_movemask_ps(_mm256_and_ps(over, _mm256_castsi256_ps(live))) == 0;
+            }
+            if n <= 16 {
+                // Up to 16 wide, the same with two loads a row: a whole one and a masked one.
+                // Through the row loop below, with its test and branch a row, a walk of 9 to
+                // 16 columns (some two in five of the bench scene's) took about 23
+                // instructions a row.
+                let live = first_lanes(n - 8);
+                let (mut left, mut right) = (_mm256_setzero_ps(), _mm256_setzero_ps());
+                for _ in 0..rows {
+                    left = _mm256_or_ps(left, _mm256_cmp_ps::<_CMP_GT_OQ>(_mm256_loadu_ps(row), f));
+                    right = _mm256_or_ps(
+                        right,
+                        _mm256_cmp_ps::<_CMP_GT_OQ>(_mm256_maskload_ps(row.add(8), live), f),
+                    );
+                    row = row.wrapping_add(stride);
+                }
+                let right = _mm256_and_ps(right, _mm256_castsi256_ps(live));
+                return _mm256_movemask_ps(_mm256_or_ps(left, right)) == 0;
             }
             for _ in 0..rows {
                 let mut over = _mm256_setzero_ps();
