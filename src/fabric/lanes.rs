@@ -260,19 +260,16 @@ impl Model {
         let warp: [bool; N] = each(|i| finite[i] && on_warp[i] && (warp_top[i] || !on_weft[i]));
         let gap: [bool; N] = each(|i| !(warp[i] || finite[i] && on_weft[i]));
 
-        // filter::Band::at
-        let (twist, curvature, mix) = if self.filter {
-            let n_s = self.shape.n_s.max(1.0);
+        // filter::Band::at: the far-field weight here, which both modes read, and the twist's
+        // and the curvature's fading below, which only the full method reads (`full` is a
+        // value, not a type, so LLVM kept them in `aniso`'s copy: two fades a batch).
+        let mix = if self.filter {
             // `each`, not `array::map`, whose closure LLVM left out of line, compiled without
             // the AVX2 of the copy that calls it.
             let far = fade(cells, 0.35, 0.7);
-            (
-                fade(each(|i| cells[i] * n_s), 0.25, 0.5),
-                fade(cells, 0.25, 0.5),
-                each(|i| 1.0 - far[i]),
-            )
+            each(|i| 1.0 - far[i])
         } else {
-            ([1.0; N], [1.0; N], [0.0; N])
+            [0.0; N]
         };
 
         // mdf::yarn_lobe
@@ -296,6 +293,13 @@ impl Model {
                 mix,
             };
         }
+
+        let (twist, curvature) = if self.filter {
+            let n_s = self.shape.n_s.max(1.0);
+            (fade(each(|i| cells[i] * n_s), 0.25, 0.5), fade(cells, 0.25, 0.5))
+        } else {
+            ([1.0; N], [1.0; N])
+        };
 
         // deform::deformation with the band's fading, then deform::clamp
         let sh = &self.shape;
