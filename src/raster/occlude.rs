@@ -192,8 +192,8 @@ mod avx2 {
             if n <= 16 {
                 // Up to 16 wide, the same with two loads a row: a whole one and a masked one.
                 // Through the row loop below, with its test and branch a row, a walk of 9 to
-                // 16 columns (20,600 of a bench-scene frame's 55,266 visits) took about 23
-                // instructions a row.
+                // 16 columns (19,048 of a bench-scene frame's 55,266 visits) took about 23
+                // instructions a row, and about 5 now, reading every row.
                 let live = first_lanes(n - 8);
                 let (mut left, mut right) = (_mm256_setzero_ps(), _mm256_setzero_ps());
                 for _ in 0..rows {
