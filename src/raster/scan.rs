@@ -159,15 +159,17 @@ mod avx2 {
     /// SAFETY: the CPU must have AVX2; the queue must not be full.
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
     pub unsafe fn push(q: &mut Queue, ids: &[u32; 8], from: usize, bits: u32, x: i32, y: i32) {
-        let n = q.len;
+        let (n, count) = (q.len, bits.count_ones() as usize);
         assert!(n + 8 <= SLOTS && bits < 256);
         // SAFETY: `PLACES[bits]` is eight bytes; `ids` eight `u32`; each store writes eight
         // `i32` or `u32` from slot `n`, inside the arrays by the assertion.
         unsafe {
             let places = _mm256_cvtepu8_epi32(_mm_loadl_epi64(PLACES.as_ptr().add(bits as usize).cast()));
             let id = _mm256_permutevar8x32_epi32(_mm256_loadu_si256(ids.as_ptr().cast()), places);
-            let count = bits.count_ones() as i32;
-            let live = _mm256_cmpgt_epi32(_mm256_set1_epi32(count), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+            let live = _mm256_cmpgt_epi32(
+                _mm256_set1_epi32(count as i32),
+                _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+            );
             _mm256_storeu_si256(q.id.as_mut_ptr().add(n).cast(), _mm256_and_si256(id, live));
             let xs = _mm256_add_epi32(places, _mm256_set1_epi32(x));
             _mm256_storeu_si256(q.x.as_mut_ptr().add(n).cast(), xs);
@@ -175,7 +177,7 @@ mod avx2 {
             let at = _mm256_add_epi32(places, _mm256_set1_epi32(from as i32));
             _mm256_storeu_si256(q.at.as_mut_ptr().add(n).cast(), at);
         }
-        q.len = n + bits.count_ones() as usize;
+        q.len = n + count;
     }
 }
 
