@@ -221,9 +221,11 @@ impl<const LOOK: u8> FabricShader<LOOK> {
         // 6 M more.
         let pt = self.model.points_in(self.u.isa, f.u, f.v, cells, Self::FULL_MODEL);
         let at = Surface {
-            frame: [t, b, n],
-            pos,
-            k2,
+            t: &t,
+            b: &b,
+            n: &n,
+            pos: &pos,
+            k2: &k2,
         };
         *c = V3::splat(self.u.ambient) * pt.color.scale(pt.ao);
         for l in &self.u.lights {
@@ -240,7 +242,7 @@ impl<const LOOK: u8> FabricShader<LOOK> {
     /// one and rebuilt after it: some 16 M of the loop's 18.4 M instructions a frame moved
     /// lanes. Here only `c` crosses a call, by reference.
     #[inline(always)]
-    fn light_in<const L: usize>(&self, l: &LightU, pt: &Points<L>, at: &Surface<L>, c: &mut V3<L>) {
+    fn light_in<const L: usize>(&self, l: &LightU, pt: &Points<L>, at: &Surface<'_, L>, c: &mut V3<L>) {
         #[cfg(target_arch = "x86_64")]
         if self.u.isa.avx512() {
             // SAFETY: an `Isa` says AVX-512 only where the CPU has it (`math::simd`).
@@ -255,43 +257,51 @@ impl<const LOOK: u8> FabricShader<LOOK> {
     }
 
     #[inline(never)]
-    fn light_call<const L: usize>(&self, l: &LightU, pt: &Points<L>, at: &Surface<L>, c: &mut V3<L>) {
+    fn light_call<const L: usize>(&self, l: &LightU, pt: &Points<L>, at: &Surface<'_, L>, c: &mut V3<L>) {
         self.light(l, pt, at, c)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
     #[inline(never)]
-    fn light_avx2<const L: usize>(&self, l: &LightU, pt: &Points<L>, at: &Surface<L>, c: &mut V3<L>) {
+    fn light_avx2<const L: usize>(&self, l: &LightU, pt: &Points<L>, at: &Surface<'_, L>, c: &mut V3<L>) {
         self.light(l, pt, at, c)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
     #[inline(never)]
-    fn light_avx512<const L: usize>(&self, l: &LightU, pt: &Points<L>, at: &Surface<L>, c: &mut V3<L>) {
+    fn light_avx512<const L: usize>(&self, l: &LightU, pt: &Points<L>, at: &Surface<'_, L>, c: &mut V3<L>) {
         self.light(l, pt, at, c)
     }
 
     #[inline(always)]
-    fn light<const L: usize>(&self, l: &LightU, pt: &Points<L>, at: &Surface<L>, c: &mut V3<L>) {
-        let (dir, e) = self.u.incident_lanes(l, at.pos);
-        let k1 = local(dir, at.frame);
+    fn light<const L: usize>(&self, l: &LightU, pt: &Points<L>, at: &Surface<'_, L>, c: &mut V3<L>) {
+        let (dir, e) = self.u.incident_lanes(l, *at.pos);
+        let k1 = local(dir, [*at.t, *at.b, *at.n]);
         let lit = each(|i| k1.z[i] > 0.0);
         if !any(lit) {
             return;
         }
-        let add = self.model.brdf_lanes(pt, k1, at.k2, Self::FULL_MODEL) * e.scale(k1.z);
+        let add = self.model.brdf_lanes(pt, k1, *at.k2, Self::FULL_MODEL) * e.scale(k1.z);
         *c = V3::select(lit, *c + add, *c);
     }
 }
 
 /// What every light of [`FabricShader::lit_lanes`] reads besides the model's points: the
 /// tangent frame `[t, b, n]`, the world positions and the view direction in the frame.
-struct Surface<const L: usize> {
-    frame: [V3<L>; 3],
-    pos: V3<L>,
-    k2: V3<L>,
+///
+/// Each a reference to the value the batch made, so that building it copies none of them.
+/// As values they were copied in once a batch (1.17 M instructions of a one-light aniso
+/// frame). Now LLVM copies only the positions, with one `memcpy` a batch (0.63 M). A single
+/// reference to the frame as an array made LLVM copy the array instead (+0.67 M, thirty-third
+/// pass).
+struct Surface<'a, const L: usize> {
+    t: &'a V3<L>,
+    b: &'a V3<L>,
+    n: &'a V3<L>,
+    pos: &'a V3<L>,
+    k2: &'a V3<L>,
 }
 
 /// `Frame::local` in lanes: `d` in the frame `[t, b, n]`. A function, not a closure, because
