@@ -175,10 +175,10 @@ mod avx2 {
     use core::arch::x86_64::{
         __m256, __m256i, _mm_cmpgt_epi32, _mm_loadu_ps, _mm_maskload_ps, _mm_set1_epi32, _mm_setr_epi32,
         _mm256_add_epi32, _mm256_add_ps, _mm256_and_si256, _mm256_castps_si256, _mm256_castps128_ps256,
-        _mm256_cvtepi32_ps, _mm256_div_ps, _mm256_insertf128_ps, _mm256_loadu_ps, _mm256_loadu_si256, _mm256_mul_ps,
-        _mm256_mullo_epi32, _mm256_set1_epi32, _mm256_set1_ps, _mm256_setzero_ps, _mm256_setzero_si256,
-        _mm256_shuffle_ps, _mm256_slli_epi32, _mm256_storeu_ps, _mm256_sub_epi32, _mm256_unpackhi_ps,
-        _mm256_unpacklo_ps, _mm256_xor_si256,
+        _mm256_cvtepi32_ps, _mm256_div_ps, _mm256_insertf128_ps, _mm256_loadu_ps, _mm256_loadu_si256,
+        _mm256_movemask_ps, _mm256_mul_ps, _mm256_mullo_epi32, _mm256_set1_epi32, _mm256_set1_ps, _mm256_setzero_ps,
+        _mm256_setzero_si256, _mm256_shuffle_ps, _mm256_slli_epi32, _mm256_storeu_ps, _mm256_sub_epi32,
+        _mm256_unpackhi_ps, _mm256_unpacklo_ps, _mm256_xor_si256,
     };
 
     // SAFETY (every `unsafe` block but the loads and stores, which say why they are in
@@ -416,8 +416,11 @@ mod avx2 {
             (tris[l], vertices[l]) = (tri, vary.as_ptr());
         }
         let (x, y) = (*group(&p.x, g), *group(&p.y, g));
-        // Every lane's top bit.
-        let narrow = ids.iter().fold(NARROW, |all, &id| all & id) != 0;
+        // Every lane's top bit, as the sign bits of one register. As a fold over the ids it
+        // was seven scalar `and`s and a test a group, and the group took 12 instructions more.
+        const { assert!(NARROW == 1 << 31, "NARROW is the sign bit") };
+        // SAFETY: eight `u32`s.
+        let narrow = unsafe { _mm256_movemask_ps(_mm256_loadu_ps(ids.as_ptr().cast())) } == 0xff;
         for (l, tri) in tris.iter().enumerate() {
             p.front[g + l] = tri.front;
         }
