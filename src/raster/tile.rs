@@ -540,14 +540,35 @@ fn prefetch_lines<T>(v: &[T]) {
     {
         use core::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
         let (first, bytes) = (v.as_ptr().cast::<i8>(), core::mem::size_of_val(v));
-        // Every line the slice spans, each once: from the line of its first byte to the line
-        // of its last, by their offsets from the first byte.
-        let skew = first as usize % 64;
-        let mut at = 0;
-        while at < skew + bytes {
+        // A function, not a closure, which LLVM may leave out of line.
+        #[inline(always)]
+        fn hint(first: *const i8, at: usize) {
             // SAFETY: a prefetch reads nothing and cannot fault, whatever the address.
-            unsafe { _mm_prefetch::<_MM_HINT_T0>(first.wrapping_add(at).wrapping_sub(skew)) };
-            at += 64;
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(first.wrapping_add(at)) }
+        }
+        let Some(last) = bytes.checked_sub(1) else {
+            return;
+        };
+        // Every line the slice spans, from its first byte's to its last byte's: bytes at most
+        // 64 apart, so that no line between them is missed (and some are hinted twice). Up to
+        // 256 bytes (a triangle is 96, the fabric's varyings 144) without a loop: the loop
+        // over the lines, its count known only from the slice's place in its line, took some
+        // 17–22 instructions a slice.
+        if bytes <= 128 {
+            hint(first, 0);
+            hint(first, last.min(64));
+            hint(first, last);
+        } else if bytes <= 256 {
+            hint(first, 0);
+            hint(first, 64);
+            hint(first, 128);
+            hint(first, last.min(192));
+            hint(first, last);
+        } else {
+            for at in (0..bytes).step_by(64) {
+                hint(first, at);
+            }
+            hint(first, last);
         }
     }
     #[cfg(not(target_arch = "x86_64"))]
