@@ -174,11 +174,12 @@ mod avx2 {
     use super::{MAX_VARYINGS, NARROW, Shader, Sources};
     use core::arch::x86_64::{
         __m256, __m256i, _mm_cmpgt_epi32, _mm_loadu_ps, _mm_maskload_ps, _mm_set1_epi32, _mm_setr_epi32,
-        _mm256_add_epi32, _mm256_add_ps, _mm256_and_si256, _mm256_castps_si256, _mm256_castps128_ps256,
-        _mm256_cvtepi32_ps, _mm256_div_ps, _mm256_insertf128_ps, _mm256_loadu_ps, _mm256_loadu_si256,
-        _mm256_movemask_ps, _mm256_mul_ps, _mm256_mullo_epi32, _mm256_set1_epi32, _mm256_set1_ps, _mm256_setzero_ps,
-        _mm256_setzero_si256, _mm256_shuffle_ps, _mm256_slli_epi32, _mm256_storeu_ps, _mm256_sub_epi32,
-        _mm256_unpackhi_ps, _mm256_unpacklo_ps, _mm256_xor_si256,
+        _mm_storel_epi64, _mm_unpacklo_epi32, _mm256_add_epi32, _mm256_add_ps, _mm256_and_si256, _mm256_castps_si256,
+        _mm256_castps128_ps256, _mm256_castsi256_si128, _mm256_cvtepi32_ps, _mm256_div_ps, _mm256_extracti128_si256,
+        _mm256_insertf128_ps, _mm256_loadu_ps, _mm256_loadu_si256, _mm256_movemask_ps, _mm256_mul_ps,
+        _mm256_mullo_epi32, _mm256_set1_epi32, _mm256_set1_ps, _mm256_setr_epi8, _mm256_setzero_ps,
+        _mm256_setzero_si256, _mm256_shuffle_epi8, _mm256_shuffle_ps, _mm256_slli_epi32, _mm256_storeu_ps,
+        _mm256_sub_epi32, _mm256_unpackhi_ps, _mm256_unpacklo_ps, _mm256_xor_si256,
     };
 
     // SAFETY (every `unsafe` block but the loads and stores, which say why they are in
@@ -361,6 +362,28 @@ mod avx2 {
         unsafe { _mm256_storeu_ps(to.as_mut_ptr().add(g), v) }
     }
 
+    /// Stores lanes `g..g + 8` of `p.front` from the triangles' last words, `last`: `bias`'s
+    /// three bytes and `front`'s (`Triangle`'s layout assertions), the fourth byte of each
+    /// lane. The transpose that makes the constants' lanes made this word's too; read a lane
+    /// at a time from each triangle, the flags took 16 instructions a group, here five.
+    #[inline(always)]
+    fn store_fronts<const N: usize>(to: &mut [bool; N], g: usize, last: __m256) {
+        const { assert!(core::mem::offset_of!(Triangle, front) == core::mem::size_of::<Triangle>() - 1) };
+        assert!(g + 8 <= N);
+        unsafe {
+            // Byte 3 of each word to the low four bytes of its half, the others zero.
+            let pick = _mm256_setr_epi8(
+                3, 7, 11, 15, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, //
+                3, 7, 11, 15, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1,
+            );
+            let bytes = _mm256_shuffle_epi8(_mm256_castps_si256(last), pick);
+            let eight = _mm_unpacklo_epi32(_mm256_castsi256_si128(bytes), _mm256_extracti128_si256::<1>(bytes));
+            // SAFETY: eight bytes in bounds, checked just above; each a `bool`'s byte, 0 or 1,
+            // copied from one.
+            _mm_storel_epi64(to.as_mut_ptr().add(g).cast(), eight);
+        }
+    }
+
     /// Varyings `4·Q ..` (four, or those left below `S::INTERPOLATED`) at each lane's pixel
     /// (`at[0]`), and the derivative ones at its row and column partners (`at[1]`, `at[2]`),
     /// stored into lanes `g..g + 8`: `((p₀·v₀ + p₁·v₁) + p₂·v₂)·r`.
@@ -421,9 +444,6 @@ mod avx2 {
         const { assert!(NARROW == 1 << 31, "NARROW is the sign bit") };
         // SAFETY: eight `u32`s.
         let narrow = unsafe { _mm256_movemask_ps(_mm256_loadu_ps(ids.as_ptr().cast())) } == 0xff;
-        for (l, tri) in tris.iter().enumerate() {
-            p.front[g + l] = tri.front;
-        }
         let edges = if narrow {
             // SAFETY: eight `i32` each.
             let (x, y) = unsafe {
@@ -455,8 +475,9 @@ mod avx2 {
         // The row of `z`, `inv_w`, `inv_area` and four more bytes of each triangle.
         // SAFETY: 32 bytes inside each triangle (`Triangle`'s layout assertions).
         let consts = words(&tris, core::mem::offset_of!(Triangle, z));
-        let ([z0, z1, z2, w0], [w1, w2, inv_area, _]) =
+        let ([z0, z1, z2, w0], [w1, w2, inv_area, last]) =
             unsafe { (columns(&consts, 4), columns(&offset(&consts, 4), 4)) };
+        store_fronts(&mut p.front, g, last);
         let inv_w = [w0, w1, w2];
         let at = [
             weights(&edges[0], inv_area, &inv_w),
