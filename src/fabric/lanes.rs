@@ -190,8 +190,8 @@ impl Model {
     pub fn points_in<const N: usize>(
         &self,
         isa: Isa,
-        u: [f32; N],
-        v: [f32; N],
+        u: &[f32; N],
+        v: &[f32; N],
         cells: [f32; N],
         full: bool,
     ) -> Points<N> {
@@ -210,28 +210,28 @@ impl Model {
     }
 
     #[inline(never)]
-    fn points_call<const N: usize>(&self, u: [f32; N], v: [f32; N], cells: [f32; N], full: bool) -> Points<N> {
-        self.points(u, v, cells, full)
+    fn points_call<const N: usize>(&self, u: &[f32; N], v: &[f32; N], cells: [f32; N], full: bool) -> Points<N> {
+        self.points_with::<N, false>(u, v, cells, full)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
     #[inline(never)]
-    fn points_avx2<const N: usize>(&self, u: [f32; N], v: [f32; N], cells: [f32; N], full: bool) -> Points<N> {
+    fn points_avx2<const N: usize>(&self, u: &[f32; N], v: &[f32; N], cells: [f32; N], full: bool) -> Points<N> {
         self.points_with::<N, true>(u, v, cells, full)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
     #[inline(never)]
-    fn points_avx512<const N: usize>(&self, u: [f32; N], v: [f32; N], cells: [f32; N], full: bool) -> Points<N> {
+    fn points_avx512<const N: usize>(&self, u: &[f32; N], v: &[f32; N], cells: [f32; N], full: bool) -> Points<N> {
         self.points_with::<N, true>(u, v, cells, full)
     }
 
     /// [`Model::point`] for `N` points.
     #[inline(always)]
     pub fn points<const N: usize>(&self, u: [f32; N], v: [f32; N], cells: [f32; N], full: bool) -> Points<N> {
-        self.points_with::<N, false>(u, v, cells, full)
+        self.points_with::<N, false>(&u, &v, cells, full)
     }
 
     /// [`Model::points`], its floors taken as `ROUND` says: [`floor_rounded`] in the copies
@@ -241,8 +241,8 @@ impl Model {
     #[inline(always)]
     fn points_with<const N: usize, const ROUND: bool>(
         &self,
-        u: [f32; N],
-        v: [f32; N],
+        u: &[f32; N],
+        v: &[f32; N],
         cells: [f32; N],
         full: bool,
     ) -> Points<N> {

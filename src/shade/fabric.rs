@@ -88,7 +88,7 @@ impl<const LOOK: u8> FabricShader<LOOK> {
     }
 }
 
-/// What the lit lanes read of `L` pixels: [`Shader::fragment`]'s inputs, in lanes.
+/// [`Lanes`] gathered from `L` fragments.
 struct Inputs<const L: usize> {
     u: [f32; L],
     v: [f32; L],
@@ -122,28 +122,102 @@ impl<const L: usize> Inputs<L> {
             front: each(|i| f[i].front),
         }
     }
+}
 
-    /// From a deferred batch: each varying's lanes as they are.
+/// What the lit lanes read of `L` pixels, [`Shader::fragment`]'s inputs in lanes: a deferred
+/// batch's [`Pixels`] where they lie, or the [`Inputs`] gathered from fragments.
+///
+/// Read in place, the deferred lanes are not copied first. Built into an `Inputs` value, they
+/// were: the positions with a `memcpy` of 384 bytes a batch and the rest with `vmovups`, 0.81 M
+/// instructions of a one-light aniso frame (0.63 M of it the `memcpy`).
+trait Lanes<const L: usize> {
+    fn u(&self) -> &[f32; L];
+    fn v(&self) -> &[f32; L];
+    /// `∂u/∂x, ∂v/∂x, ∂u/∂y, ∂v/∂y`: the footprint's derivatives.
+    fn duv(&self) -> [[f32; L]; 4];
+    fn normal(&self) -> V3<L>;
+    fn tangent(&self) -> V3<L>;
+    /// The tangent's `w`: the bitangent's sign.
+    fn handedness(&self) -> &[f32; L];
+    fn position(&self) -> V3<L>;
+    fn front(&self) -> &[bool; L];
+}
+
+impl<const L: usize> Lanes<L> for Inputs<L> {
     #[inline(always)]
-    fn of_pixels(p: &Pixels<L>) -> Inputs<L> {
-        let v3 = |k: usize| V3::from_slots(&p.vary, k);
-        Inputs {
-            u: *p.get(UV),
-            v: *p.get(UV + 1),
-            duv: [p.ddx(UV), p.ddx(UV + 1), p.ddy(UV), p.ddy(UV + 1)],
-            normal: v3(N),
-            tangent: v3(T),
-            handedness: *p.get(T + 3),
-            position: v3(P),
-            front: p.front,
-        }
+    fn u(&self) -> &[f32; L] {
+        &self.u
+    }
+    #[inline(always)]
+    fn v(&self) -> &[f32; L] {
+        &self.v
+    }
+    #[inline(always)]
+    fn duv(&self) -> [[f32; L]; 4] {
+        self.duv
+    }
+    #[inline(always)]
+    fn normal(&self) -> V3<L> {
+        self.normal
+    }
+    #[inline(always)]
+    fn tangent(&self) -> V3<L> {
+        self.tangent
+    }
+    #[inline(always)]
+    fn handedness(&self) -> &[f32; L] {
+        &self.handedness
+    }
+    #[inline(always)]
+    fn position(&self) -> V3<L> {
+        self.position
+    }
+    #[inline(always)]
+    fn front(&self) -> &[bool; L] {
+        &self.front
     }
 }
 
-impl<const L: usize> Gather<Inputs<L>> for &Pixels<L> {
+/// Each varying's lanes as the gather left them.
+impl<const L: usize> Lanes<L> for &Pixels<L> {
     #[inline(always)]
-    fn gather(self) -> Inputs<L> {
-        Inputs::of_pixels(self)
+    fn u(&self) -> &[f32; L] {
+        self.get(UV)
+    }
+    #[inline(always)]
+    fn v(&self) -> &[f32; L] {
+        self.get(UV + 1)
+    }
+    #[inline(always)]
+    fn duv(&self) -> [[f32; L]; 4] {
+        [self.ddx(UV), self.ddx(UV + 1), self.ddy(UV), self.ddy(UV + 1)]
+    }
+    #[inline(always)]
+    fn normal(&self) -> V3<L> {
+        V3::from_slots(&self.vary, N)
+    }
+    #[inline(always)]
+    fn tangent(&self) -> V3<L> {
+        V3::from_slots(&self.vary, T)
+    }
+    #[inline(always)]
+    fn handedness(&self) -> &[f32; L] {
+        self.get(T + 3)
+    }
+    #[inline(always)]
+    fn position(&self) -> V3<L> {
+        V3::from_slots(&self.vary, P)
+    }
+    #[inline(always)]
+    fn front(&self) -> &[bool; L] {
+        &self.front
+    }
+}
+
+impl<'a, const L: usize> Gather<&'a Pixels<L>> for &'a Pixels<L> {
+    #[inline(always)]
+    fn gather(self) -> &'a Pixels<L> {
+        self
     }
 }
 
@@ -161,7 +235,7 @@ impl<const LOOK: u8> FabricShader<LOOK> {
     /// [`Shader::fragment`] bit for bit, in the instruction set of [`Uniforms::isa`]. The
     /// gathering is inlined into the set's copy.
     #[inline(always)]
-    fn lit_lanes<const L: usize>(&self, inputs: impl Gather<Inputs<L>>, out: &mut V3<L>) {
+    fn lit_lanes<const L: usize, I: Lanes<L>>(&self, inputs: impl Gather<I>, out: &mut V3<L>) {
         #[cfg(target_arch = "x86_64")]
         if self.u.isa.avx512() {
             // SAFETY: an `Isa` says AVX-512 only where the CPU has it (`math::simd`).
@@ -178,14 +252,14 @@ impl<const LOOK: u8> FabricShader<LOOK> {
     /// [`Self::lit_lanes`] compiled for AVX2 (`math::simd`: x86-64-v3 without FMA).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-    fn lit_lanes_avx2<const L: usize>(&self, inputs: impl Gather<Inputs<L>>, out: &mut V3<L>) {
+    fn lit_lanes_avx2<const L: usize, I: Lanes<L>>(&self, inputs: impl Gather<I>, out: &mut V3<L>) {
         self.lit_lanes_in(inputs.gather(), out)
     }
 
     /// [`Self::lit_lanes`] compiled for AVX-512 (`math::simd`: x86-64-v4).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,avx,bmi1,bmi2,lzcnt,popcnt,sse4.2")]
-    fn lit_lanes_avx512<const L: usize>(&self, inputs: impl Gather<Inputs<L>>, out: &mut V3<L>) {
+    fn lit_lanes_avx512<const L: usize, I: Lanes<L>>(&self, inputs: impl Gather<I>, out: &mut V3<L>) {
         self.lit_lanes_in(inputs.gather(), out)
     }
 
@@ -197,29 +271,29 @@ impl<const LOOK: u8> FabricShader<LOOK> {
     /// frame took 48% (aniso) and 67% (fabric) longer. LLVM unrolls loops of 8 before it
     /// vectorises them, and leaves branches and scalar operations in what it then recovers.
     #[inline(always)]
-    fn lit_lanes_in<const L: usize>(&self, f: Inputs<L>, c: &mut V3<L>) {
+    fn lit_lanes_in<const L: usize, I: Lanes<L>>(&self, f: I, c: &mut V3<L>) {
         // Frame::at
-        let geo = f.normal.normalize_or_zero();
+        let geo = f.normal().normalize_or_zero();
         let n = geo.normalize_or_zero();
-        let back = each(|i| !f.front[i]);
+        let back = each(|i| !f.front()[i]);
         let n = V3::select(back, n.scale([-1.0; L]), n);
-        let t4 = f.tangent;
+        let t4 = f.tangent();
         let t = (t4 - geo.scale(geo.dot(t4))).normalize_or_zero();
         let b = geo
             .cross(t)
-            .scale(each(|i| if f.handedness[i] < 0.0 { -1.0 } else { 1.0 }));
-        let pos = f.position;
+            .scale(each(|i| if f.handedness()[i] < 0.0 { -1.0 } else { 1.0 }));
+        let pos = f.position();
         let k2 = local((V3::splat(self.u.eye) - pos).normalize_or_zero(), [t, b, n]);
 
         let g = &self.model.grid;
-        let [dudx, dvdx, dudy, dvdy] = f.duv;
+        let [dudx, dvdx, dudy, dvdy] = f.duv();
         let cells = each(|i| filter::cells_per_pixel(dudx[i], dvdx[i], dudy[i], dvdy[i], g.ends, g.picks));
         // Built where every light reads them: copied there, a frame took 0.3 M instructions
         // more. The points stay where the call returns them, and each light borrows them on
         // their own: moved into the `Surface`, their 1.4 KiB were copied once a batch (2.8 M
         // instructions a frame), and read through a pointer stored in it, the lights took
         // 6 M more.
-        let pt = self.model.points_in(self.u.isa, f.u, f.v, cells, Self::FULL_MODEL);
+        let pt = self.model.points_in(self.u.isa, f.u(), f.v(), cells, Self::FULL_MODEL);
         let at = Surface {
             t: &t,
             b: &b,
@@ -293,7 +367,8 @@ impl<const LOOK: u8> FabricShader<LOOK> {
 ///
 /// Each a reference to the value the batch made, so that building it copies none of them.
 /// As values they were copied in once a batch (1.17 M instructions of a one-light aniso
-/// frame). Now LLVM copies only the positions, with one `memcpy` a batch (0.63 M). A single
+/// frame). Then LLVM still copied the positions, with one `memcpy` a batch (0.63 M), until
+/// the batch read them where the deferred lanes hold them ([`Lanes`]). A single
 /// reference to the frame as an array made LLVM copy the array instead (+0.67 M, thirty-third
 /// pass).
 struct Surface<'a, const L: usize> {
@@ -369,7 +444,7 @@ impl<const LOOK: u8> Shader for FabricShader<LOOK> {
     fn fragments<const L: usize>(&self, f: &[Fragment<'_>; L], mask: u32) -> [Vec3; L] {
         if LOOK == ANISO || LOOK == FULL {
             let mut c = V3::splat(Vec3::ZERO);
-            self.lit_lanes(f, &mut c);
+            self.lit_lanes::<L, Inputs<L>>(f, &mut c);
             each(|i| if mask & (1 << i) == 0 { Vec3::ZERO } else { c.lane(i) })
         } else {
             core::array::from_fn(|l| {
@@ -387,7 +462,7 @@ impl<const LOOK: u8> Shader for FabricShader<LOOK> {
     #[inline]
     fn pixels<const L: usize>(&self, p: &Pixels<L>, mask: u32, out: &mut V3<L>) {
         if LOOK == ANISO || LOOK == FULL {
-            self.lit_lanes(p, out)
+            self.lit_lanes::<L, &Pixels<L>>(p, out)
         } else {
             *out = V3::from_vecs(crate::raster::fragment::pixels_as_fragments(self, p, mask));
         }
