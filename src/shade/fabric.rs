@@ -301,7 +301,14 @@ impl<const LOOK: u8> FabricShader<LOOK> {
             pos: &pos,
             k2: &k2,
         };
-        *c = V3::splat(self.u.ambient) * pt.color.scale(pt.ao);
+        // `aniso`'s occlusion is 1 in every lane (`Model::points_in` without the full model),
+        // and `x·1` is `x`: its lanes skip the product, which the call's result hides.
+        let occluded = if Self::FULL_MODEL {
+            pt.color.scale(pt.ao)
+        } else {
+            pt.color
+        };
+        *c = V3::splat(self.u.ambient) * occluded;
         for l in &self.u.lights {
             self.light_in(l, &pt, &at, c);
         }
