@@ -302,7 +302,8 @@ impl<const LOOK: u8> FabricShader<LOOK> {
             k2: &k2,
         };
         // `aniso`'s occlusion is 1 in every lane (`Model::points_in` without the full model),
-        // and `x·1` is `x`: its lanes skip the product, which the call's result hides.
+        // and `x·1` is `x`: its lanes skip the product, whose ones LLVM cannot see through
+        // the points' call.
         let occluded = if Self::FULL_MODEL {
             pt.color.scale(pt.ao)
         } else {
