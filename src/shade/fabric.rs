@@ -133,7 +133,7 @@ impl<const L: usize> Inputs<L> {
 trait Lanes<const L: usize> {
     fn u(&self) -> &[f32; L];
     fn v(&self) -> &[f32; L];
-    /// `∂u/∂x, ∂v/∂x, ∂u/∂y, ∂v/∂y`: the footprint's derivatives.
+    /// `∂u/∂x, ∂v/∂x, ∂u/∂y, ∂v/∂y`: the footprint's derivatives, each up to its sign.
     fn duv(&self) -> [[f32; L]; 4];
     fn normal(&self) -> V3<L>;
     fn tangent(&self) -> V3<L>;
@@ -188,9 +188,20 @@ impl<const L: usize> Lanes<L> for &Pixels<L> {
     fn v(&self) -> &[f32; L] {
         self.get(UV + 1)
     }
+    /// Each up to its sign: the partner's value less the pixel's own, which is `Pixels::ddx`
+    /// (or `ddy`) where the pixel is the quad's left (top) one and its negation where it is
+    /// the right (bottom) one. The footprint reads their squares only
+    /// ([`filter::cells_per_pixel`]), and rounding is symmetric, so `(a − b)² = (b − a)²` to
+    /// the bit. Picking each lane's sign was 0.93 M instructions of a one-light aniso frame.
     #[inline(always)]
     fn duv(&self) -> [[f32; L]; 4] {
-        [self.ddx(UV), self.ddx(UV + 1), self.ddy(UV), self.ddy(UV + 1)]
+        let [row, column] = [&self.row, &self.column];
+        [
+            partner_less_own(&self.vary[UV], &row[UV]),
+            partner_less_own(&self.vary[UV + 1], &row[UV + 1]),
+            partner_less_own(&self.vary[UV], &column[UV]),
+            partner_less_own(&self.vary[UV + 1], &column[UV + 1]),
+        ]
     }
     #[inline(always)]
     fn normal(&self) -> V3<L> {
@@ -212,6 +223,17 @@ impl<const L: usize> Lanes<L> for &Pixels<L> {
     fn front(&self) -> &[bool; L] {
         &self.front
     }
+}
+
+/// `partner − own`, lane by lane. A plain loop in a function, not a closure, which a batch's
+/// AVX2 copy may leave out of line and compile without AVX2.
+#[inline(always)]
+fn partner_less_own<const L: usize>(own: &[f32; L], partner: &[f32; L]) -> [f32; L] {
+    let mut out = [0.0; L];
+    for i in 0..L {
+        out[i] = partner[i] - own[i];
+    }
+    out
 }
 
 impl<'a, const L: usize> Gather<&'a Pixels<L>> for &'a Pixels<L> {
