@@ -195,12 +195,11 @@ impl<const L: usize> Lanes<L> for &Pixels<L> {
     /// the bit. Picking each lane's sign was 0.93 M instructions of a one-light aniso frame.
     #[inline(always)]
     fn duv(&self) -> [[f32; L]; 4] {
-        let [row, column] = [&self.row, &self.column];
         [
-            partner_less_own(&self.vary[UV], &row[UV]),
-            partner_less_own(&self.vary[UV + 1], &row[UV + 1]),
-            partner_less_own(&self.vary[UV], &column[UV]),
-            partner_less_own(&self.vary[UV + 1], &column[UV + 1]),
+            partner_less_own(&self.vary[UV], &self.row[UV]),
+            partner_less_own(&self.vary[UV + 1], &self.row[UV + 1]),
+            partner_less_own(&self.vary[UV], &self.column[UV]),
+            partner_less_own(&self.vary[UV + 1], &self.column[UV + 1]),
         ]
     }
     #[inline(always)]
